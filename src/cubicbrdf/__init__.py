@@ -1,0 +1,94 @@
+"""cubicbrdf: fast specular highlights with known error.
+
+Implements the cubic / rational approximation of the Blinn-Phong lobe by
+Romanyuk, Snihur, Romanyuk, Koval and Zavalniuk (2023), its peers (exact
+Phong / Blinn-Phong, Schlick, power-k, spherical Gaussian), their
+coefficients and tables, and the illumination model they plug into.
+
+Public objects
+--------------
+- :func:`lobe`, :func:`lobe_derivative`, :data:`LOBE_METHODS`
+- :func:`cubic_coefficients`, :func:`cubic_stable_coefficients`,
+  :func:`tail_coefficients`, :func:`tail_stable_coefficients`,
+  :func:`split_point`, :func:`split_gap`
+- :func:`coefficient_table`, :func:`table_row`
+- :func:`shade`, :func:`half_vector`, :func:`mirror_direction`,
+  :func:`blinn_cosine`, :func:`phong_cosine`
+
+References
+----------
+O. N. Romanyuk, A. V. Snihur, O. V. Romanyuk, L. G. Koval, Ye. K. Zavalniuk,
+"Approximation of the distribution function of the reflectiveness of the
+surface by the third-degree polynom", Optoelectronic Information-Power
+Technologies 46(2):37-43, 2023, doi:10.31649/1681-7893-2023-46-2-37-43.
+
+Examples
+--------
+>>> import cubicbrdf
+>>> float(cubicbrdf.lobe(1.0, 25))
+1.0
+>>> sorted(cubicbrdf.LOBE_METHODS)[:3]
+['combined', 'cubic', 'exact']
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .coefficients import (
+    cubic_coefficients,
+    cubic_stable_coefficients,
+    split_gap,
+    split_point,
+    tail_coefficients,
+    tail_stable_coefficients,
+)
+from .geometry import blinn_cosine, half_vector, mirror_direction, phong_cosine
+from .lobes import (
+    LOBE_METHODS,
+    LobeModel,
+    combined_lobe,
+    cubic_lobe,
+    exact_lobe,
+    lobe,
+    lobe_derivative,
+    power_k_lobe,
+    schlick_lobe,
+    sg_lobe,
+    tail_lobe,
+)
+from .shading import shade
+from .tables import coefficient_table, table_row
+
+try:
+    __version__ = version("cubicbrdf")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0.0.0+unknown"
+
+__all__ = [
+    "LOBE_METHODS",
+    "LobeModel",
+    "__version__",
+    "blinn_cosine",
+    "coefficient_table",
+    "combined_lobe",
+    "cubic_coefficients",
+    "cubic_lobe",
+    "cubic_stable_coefficients",
+    "exact_lobe",
+    "half_vector",
+    "lobe",
+    "lobe_derivative",
+    "mirror_direction",
+    "phong_cosine",
+    "power_k_lobe",
+    "schlick_lobe",
+    "sg_lobe",
+    "shade",
+    "split_gap",
+    "split_point",
+    "table_row",
+    "tail_coefficients",
+    "tail_lobe",
+    "tail_stable_coefficients",
+]

@@ -1,0 +1,148 @@
+"""Argument validation and dtype rules: the one place for their error messages.
+
+Every public function of cubicbrdf that takes a cosine ``x`` or an exponent
+``n`` passes them through here, so the rules below hold everywhere:
+
+- ``x``: any real array-like. The working dtype is
+  ``numpy.result_type(x, 1.0)`` (float32 stays float32, integers become
+  float64). Values are clamped to [0, 1] -- a cosine below zero means the
+  direction is below the surface, where every lobe is zero -- and NaN stays
+  NaN.
+- ``n``: a finite real number >= 1 (the paper's domain), or an array of them;
+  held in float64 because coefficients are always derived in float64.
+- Method names are normalised once (case, surrounding blanks, ``-`` for
+  ``_``); unknown names and unknown keyword options are errors.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "as_cosine",
+    "as_exponent",
+    "check_choice",
+    "check_options",
+    "check_positive_int",
+    "finish",
+    "normalise_name",
+    "prepare",
+]
+
+
+def _describe(value: Any) -> str:
+    return f"{value!r} ({type(value).__name__})"
+
+
+def _real_array(value: Any, name: str) -> np.ndarray:
+    try:
+        arr = np.asarray(value)
+    except Exception as exc:  # ragged lists and the like
+        raise TypeError(f"{name} must be a real number or array of real numbers, got {_describe(value)}") from exc
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(
+            f"{name} must be a real number or array of real numbers, got {_describe(value)} with dtype {arr.dtype}"
+        )
+    return arr
+
+
+def as_cosine(x: Any, name: str = "x") -> np.ndarray:
+    """Return ``x`` as a float array in its working dtype, clamped to [0, 1].
+
+    Examples
+    --------
+    >>> as_cosine([-0.5, 0.25, 2])
+    array([0.  , 0.25, 1.  ])
+    >>> as_cosine(np.float32(0.5)).dtype
+    dtype('float32')
+    """
+    arr = _real_array(x, name)
+    dtype = np.result_type(arr, 1.0)
+    return np.clip(arr.astype(dtype, copy=False), 0.0, 1.0)
+
+
+def as_exponent(n: Any, name: str = "n") -> np.ndarray:
+    """Return ``n`` as a float64 array after checking it is finite and >= 1.
+
+    Examples
+    --------
+    >>> as_exponent(25)
+    array(25.)
+    >>> as_exponent(0.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: n must be a finite real number >= 1, got 0.5
+    """
+    arr = _real_array(n, name).astype(np.float64, copy=False)
+    bad = ~(np.isfinite(arr) & (arr >= 1.0))
+    if bad.any():
+        first = arr[bad].flat[0] if arr.ndim else arr[()]
+        raise ValueError(f"{name} must be a finite real number >= 1, got {float(first)!r}")
+    return arr
+
+
+def check_positive_int(value: Any, name: str, minimum: int = 1, maximum: int | None = None) -> int:
+    """Return ``value`` as an int after checking ``minimum <= value <= maximum``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {_describe(value)}")
+    value = int(value)
+    if value < minimum or (maximum is not None and value > maximum):
+        upper = f" and <= {maximum}" if maximum is not None else ""
+        raise ValueError(f"{name} must be >= {minimum}{upper}, got {value}")
+    return value
+
+
+def normalise_name(name: Any, what: str = "method") -> str:
+    """The single name normalisation: ``' Power-K4 '`` -> ``'power_k4'``."""
+    if not isinstance(name, str):
+        raise TypeError(f"{what} must be a string, got {_describe(name)}")
+    return name.strip().lower().replace("-", "_")
+
+
+def check_choice(name: Any, choices: Iterable[str], what: str = "method") -> str:
+    """Normalise ``name`` and check it is one of ``choices``.
+
+    Examples
+    --------
+    >>> check_choice("Combined", ["exact", "combined"])
+    'combined'
+    >>> check_choice("cubik", ["exact", "combined"])
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown method 'cubik'; valid methods: 'exact', 'combined'
+    """
+    key = normalise_name(name, what)
+    choices = list(choices)
+    if key not in choices:
+        valid = ", ".join(repr(c) for c in choices)
+        raise ValueError(f"unknown {what} {name!r}; valid {what}s: {valid}")
+    return key
+
+
+def check_options(owner: str, options: Mapping[str, Any], allowed: Iterable[str]) -> None:
+    """Raise TypeError for keyword options ``owner`` does not take."""
+    allowed = set(allowed)
+    unknown = sorted(set(options) - allowed)
+    if unknown:
+        valid = ", ".join(sorted(allowed)) or "none"
+        raise TypeError(f"{owner} got unexpected keyword option(s) {', '.join(unknown)}; it takes: {valid}")
+
+
+def prepare(x: Any, n: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Validate a lobe's ``(x, n)``: clamped ``x`` in its dtype, float64 ``n``, scalar flag.
+
+    The scalar flag is true when both inputs are 0-d, so that the caller can
+    return a numpy scalar as numpy's ufuncs do.
+    """
+    xa = as_cosine(x)
+    na = as_exponent(n)
+    return xa, na, (xa.ndim == 0 and na.ndim == 0)
+
+
+def finish(out: np.ndarray, scalar: bool) -> Any:
+    """Return a numpy scalar for scalar input, the array otherwise."""
+    out = np.asarray(out)
+    return out[()] if scalar else out

@@ -1,0 +1,141 @@
+"""The ``cubicbrdf`` command line: parses arguments, calls the library, prints.
+
+Exit codes: 0 success, 2 usage errors and invalid argument values, 1
+failures while running (I/O and the like). Errors go to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import __version__
+from .lobes import LOBE_METHODS, lobe
+
+__all__ = ["main"]
+
+DEMO_N = (5.0, 25.0, 100.0, 256.0)
+DEMO_X = (0.5, 0.9, 0.97, 0.99, 0.999, 1.0)
+
+
+class UsageError(Exception):
+    """A bad argument value found after parsing (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse exits 2 itself; keep its message, raise instead
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _format_value(v: np.generic) -> str:
+    return str(v) if isinstance(v, np.floating) and v.dtype != np.float64 else repr(float(v))
+
+
+def _cmd_eval(args: argparse.Namespace) -> int:
+    options = {} if args.k is None else {"k": args.k}
+    x = np.asarray(args.x, dtype=args.dtype)
+    values = np.atleast_1d(lobe(x, args.n, method=args.method, **options))
+    for xi, vi in zip(np.atleast_1d(x), values):
+        print(f"{_format_value(xi)}\t{_format_value(vi)}")
+    return 0
+
+
+def _cmd_table(args: argparse.Namespace) -> int:
+    from .tables import TABLE_FORMATS, coefficient_table, save_table
+
+    fmt = args.format
+    if fmt is None:
+        suffix = args.output.rsplit(".", 1)[-1].lower() if args.output and "." in args.output else ""
+        fmt = suffix if suffix in TABLE_FORMATS else "csv"
+    if fmt == "npy" and args.output is None:
+        raise UsageError("cubicbrdf table: --format npy needs -o FILE (binary output)")
+    table = coefficient_table(args.n_max)
+    if args.output is None:
+        import tempfile
+        from pathlib import Path
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = save_table(table, Path(tmp) / f"table.{fmt}", fmt)
+            sys.stdout.write(path.read_text())
+        return 0
+    path = save_table(table, args.output, fmt)
+    print(f"wrote {len(table)} rows to {path}", file=sys.stderr)
+    return 0
+
+
+def _demo_table() -> str:
+    names = ["exact", "combined", "cubic", "tail", "schlick", "sg", "power_k2", "power_k4", "power_k8"]
+    lines = []
+    header = f"{'n':>5} {'x':>6} " + " ".join(f"{m:>9}" for m in names)
+    for n in DEMO_N:
+        lines.append(header)
+        for x in DEMO_X:
+            vals = " ".join(f"{float(lobe(x, n, method=m)):9.5f}" for m in names)
+            lines.append(f"{n:5g} {x:6g} {vals}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    print("cubicbrdf demo: every lobe model against exact x**n (Blinn-Phong)")
+    print("(the cubic alone is only meant for x**n >= 1/2; the tail only below)\n")
+    print(_demo_table())
+    return 0
+
+
+def _positive_float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="cubicbrdf", description="Fast specular highlights: the cubic Blinn-Phong approximation of Romanyuk et al. (2023) and its peers.")
+    parser.add_argument("--version", action="version", version=f"cubicbrdf {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("eval", help="evaluate a lobe at cosines X")
+    p.add_argument("--method", default="combined", help=f"lobe method: {', '.join(LOBE_METHODS)} (default combined)")
+    p.add_argument("--n", type=_positive_float, required=True, help="specular exponent, >= 1")
+    p.add_argument("--k", type=_positive_float, default=None, help="k of the power_k method")
+    p.add_argument("--dtype", choices=("float32", "float64"), default="float64")
+    p.add_argument("x", nargs="+", type=_positive_float, metavar="X", help="cosines (clamped to [0, 1])")
+    p.set_defaults(func=_cmd_eval)
+
+    p = sub.add_parser("table", help="write the coefficient table for integer n")
+    p.add_argument("--n-max", type=int, default=256, help="largest exponent (default 256)")
+    p.add_argument("--format", choices=("csv", "json", "npy"), default=None, help="default: from -o's extension, else csv")
+    p.add_argument("-o", "--output", default=None, help="output file (default: stdout, csv/json only)")
+    p.set_defaults(func=_cmd_table)
+
+    p = sub.add_parser("demo", help="the main job: compare every model")
+    p.set_defaults(func=_cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return args.func(args)
+    except UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except (ValueError, TypeError, KeyError) as exc:
+        print(f"cubicbrdf: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"cubicbrdf: failed: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,251 @@
+r"""Closed-form coefficients of the paper's cubic and rational tail, in float64.
+
+Romanyuk, Snihur, Romanyuk, Koval and Zavalniuk (2023) approximate the
+Blinn-Phong lobe :math:`x^n` by a cubic :math:`f` where :math:`x^n \ge 1/2`
+and by a rational tail :math:`g` below, both matched in value (1/2) and slope
+(:math:`n q^{n-1}`) at the split point
+
+.. math:: q = 0.5^{1/n} = e^{-\ln 2 / n}.
+
+Every coefficient here is written in terms of the gap :math:`s = 1 - q`,
+computed as ``-expm1(-ln 2 / n)``, never as ``1 - 0.5**(1/n)``: for large n
+the latter loses most of its digits, and so does everything built from it.
+
+The paper's monomial coefficients and our stable-form coefficients describe
+the same functions:
+
+======================  ===============================================  ==========================================
+piece                   paper's (monomial) form                          stable form (this package evaluates)
+======================  ===============================================  ==========================================
+cubic, x >= q           :math:`a x^3 + b x^2 + c x + d`                  :math:`x\,(1 + t (H_1 + t H_2))`, :math:`t = (1-x)/s`
+tail, x < q             :math:`x / (A - B x)`                             :math:`x / (\alpha + \beta (1 - x))`
+======================  ===============================================  ==========================================
+
+with :math:`H_1 = -(2 - ns - 5s + 4s^2) / (2q^2)`,
+:math:`H_2 = (1 - ns - 2s + 2s^2) / (2q^2)`, :math:`\alpha = A - B = 2 - 2ns`,
+:math:`\beta = B = 2n - 2`. In the stable forms every term is O(1) over the
+piece's own zone and no two large numbers are subtracted, which is what keeps
+float32 evaluation within about 1e-7 of float64 (see ``docs/accuracy.md``).
+
+References
+----------
+O. N. Romanyuk, A. V. Snihur, O. V. Romanyuk, L. G. Koval, Ye. K. Zavalniuk,
+"Approximation of the distribution function of the reflectiveness of the
+surface by the third-degree polynom", Optoelectronic Information-Power
+Technologies 46(2):37-43, 2023, doi:10.31649/1681-7893-2023-46-2-37-43.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ._checks import as_exponent
+
+__all__ = [
+    "CubicMonomial",
+    "CubicStable",
+    "TailMonomial",
+    "TailStable",
+    "cubic_coefficients",
+    "cubic_stable_coefficients",
+    "split_gap",
+    "split_point",
+    "tail_coefficients",
+    "tail_stable_coefficients",
+]
+
+_LN2 = float(np.log(2.0))
+
+
+class CubicMonomial(NamedTuple):
+    """The paper's cubic :math:`a x^3 + b x^2 + c x + d` (d is always 0)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+
+
+class CubicStable(NamedTuple):
+    """The cubic as :math:`x (1 + t (H_1 + t H_2))` with :math:`t = (1 - x) s^{-1}`."""
+
+    inv_s: np.ndarray
+    h1: np.ndarray
+    h2: np.ndarray
+
+
+class TailMonomial(NamedTuple):
+    """The paper's tail :math:`x / (A - B x)`."""
+
+    A: np.ndarray
+    B: np.ndarray
+
+
+class TailStable(NamedTuple):
+    r"""The tail as :math:`x / (\alpha + \beta (1 - x))`."""
+
+    alpha: np.ndarray
+    beta: np.ndarray
+
+
+def _scalar_or_array(value: np.ndarray) -> Any:
+    return value[()] if value.ndim == 0 else value
+
+
+def split_gap(n: Any) -> np.ndarray:
+    r"""Gap :math:`s = 1 - q = -\operatorname{expm1}(-\ln 2 / n)` between the split point and 1.
+
+    Parameters
+    ----------
+    n : float or array_like
+        Specular exponent(s), finite and >= 1.
+
+    Returns
+    -------
+    numpy.float64 or numpy.ndarray
+        :math:`s`, accurate to full float64 precision for every n.
+
+    Examples
+    --------
+    >>> float(split_gap(1.0))
+    0.5
+    >>> round(float(split_gap(1e6)) * 1e6, 6)  # ~ ln 2 / n for large n
+    0.693147
+    """
+    n = as_exponent(n)
+    return _scalar_or_array(-np.expm1(-_LN2 / n))
+
+
+def split_point(n: Any) -> np.ndarray:
+    r"""Split point :math:`q = 0.5^{1/n}`, where :math:`q^n = 1/2`.
+
+    The cubic is used for :math:`x \ge q` (the glare's epicentre), the tail below.
+
+    Examples
+    --------
+    >>> float(split_point(1))
+    0.5
+    >>> round(float(split_point(25)), 12)
+    0.972654947412
+    """
+    n = as_exponent(n)
+    return _scalar_or_array(np.exp(-_LN2 / n))
+
+
+def _gap_terms(n: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    n = as_exponent(n)
+    s = -np.expm1(-_LN2 / n)
+    q = 1.0 - s
+    return n, s, q, n * s
+
+
+def cubic_coefficients(n: Any) -> CubicMonomial:
+    r"""The paper's cubic coefficients ``(a, b, c, d)``, float64, vectorised over n.
+
+    .. math::
+
+        a &= \frac{n q - n + 2 q^2 - 2 q + 1}{2 q^2 (q - 1)^2}
+           = \frac{1 - ns - 2s + 2s^2}{2 q^2 s^2} \\
+        b &= -\frac{n q^2 - n + 4 q^3 - 3 q^2 + 1}{2 q^2 (q - 1)^2}
+           = \frac{-2 + 2ns + 6s - ns^2 - 9s^2 + 4s^3}{2 q^2 s^2} \\
+        c &= 1 - a - b = \frac{1 - ns - 3s + 6s^2 - 2s^3}{2 q s^2}, \qquad d = 0
+
+    The right-hand forms (in :math:`s = 1 - q`) are algebraically identical to
+    the paper's and are what is computed: they have no cancellation, whereas
+    ``1 - a - b`` loses about :math:`2 \log_{10} n` digits.
+
+    Parameters
+    ----------
+    n : float or array_like
+        Specular exponent(s), finite and >= 1.
+
+    Returns
+    -------
+    CubicMonomial
+        Named tuple of float64 values or arrays shaped like ``n``.
+
+    Examples
+    --------
+    >>> a, b, c, d = cubic_coefficients(1)
+    >>> float(a), float(b), float(c), float(d)
+    (0.0, 0.0, 1.0, 0.0)
+    >>> a, b, c, d = cubic_coefficients(25)
+    >>> round(float(a + b + c + d), 12)
+    1.0
+    """
+    n, s, q, ns = _gap_terms(n)
+    den = 2.0 * q * q * s * s
+    a = (1.0 - ns - 2.0 * s + 2.0 * s * s) / den
+    b = (-2.0 + 2.0 * ns + 6.0 * s - ns * s - 9.0 * s * s + 4.0 * s**3) / den
+    c = (1.0 - ns - 3.0 * s + 6.0 * s * s - 2.0 * s**3) / (2.0 * q * s * s)
+    d = np.zeros_like(a)
+    return CubicMonomial(*(_scalar_or_array(v) for v in (a, b, c, d)))
+
+
+def cubic_stable_coefficients(n: Any) -> CubicStable:
+    r"""Coefficients of the stable cubic :math:`x (1 + t (H_1 + t H_2))`, :math:`t = (1-x)/s`.
+
+    .. math::
+
+        H_1 = -\frac{2 - ns - 5s + 4s^2}{2 q^2}, \qquad
+        H_2 = \frac{1 - ns - 2s + 2s^2}{2 q^2}
+
+    Derived from the monomial form by writing :math:`f(x) = x\,h(x)` (the
+    paper's :math:`d = 0`) and expanding :math:`h` about :math:`x = 1`:
+    :math:`H_1 = -(2a + b)\,s`, :math:`H_2 = a s^2`. Both stay O(1) for every n
+    (they tend to -(2 - ln 2)/2 and (1 - ln 2)/2), and so does t on the
+    cubic's zone [q, 1], where it runs from 1 to 0.
+
+    Returns
+    -------
+    CubicStable
+        ``(inv_s, h1, h2)``, float64.
+
+    Examples
+    --------
+    >>> inv_s, h1, h2 = cubic_stable_coefficients(1)
+    >>> float(inv_s), float(h1), float(h2)
+    (2.0, 0.0, 0.0)
+    """
+    n, s, q, ns = _gap_terms(n)
+    den = 2.0 * q * q
+    h1 = (-2.0 + ns + 5.0 * s - 4.0 * s * s) / den  # (written so n = 1 gives +0.0)
+    h2 = (1.0 - ns - 2.0 * s + 2.0 * s * s) / den
+    return CubicStable(*(_scalar_or_array(v) for v in (1.0 / s, h1, h2)))
+
+
+def tail_coefficients(n: Any) -> TailMonomial:
+    r"""The paper's tail coefficients: :math:`A = 2 n q`, :math:`B = 2n - 2`.
+
+    From :math:`g(q) = 1/2` and :math:`g'(q) = n q^{n-1}` for
+    :math:`g(x) = x / (A - B x)`.
+
+    Examples
+    --------
+    >>> A, B = tail_coefficients(1)
+    >>> float(A), float(B)
+    (1.0, 0.0)
+    """
+    n, s, q, ns = _gap_terms(n)
+    return TailMonomial(_scalar_or_array(2.0 * n * q), _scalar_or_array(2.0 * n - 2.0))
+
+
+def tail_stable_coefficients(n: Any) -> TailStable:
+    r"""Coefficients of the stable tail :math:`x / (\alpha + \beta (1 - x))`.
+
+    .. math:: \alpha = A - B = 2 - 2 n s, \qquad \beta = B = 2n - 2
+
+    Both are positive (:math:`\alpha` falls from 1 at n = 1 to
+    :math:`2 - 2 \ln 2 \approx 0.614`), so the denominator is a sum of two
+    positive terms: no cancellation, unlike :math:`A - Bx` with A and B near 2n.
+
+    Examples
+    --------
+    >>> alpha, beta = tail_stable_coefficients(25)
+    >>> round(float(alpha), 6), float(beta)
+    (0.632747, 48.0)
+    """
+    n, s, q, ns = _gap_terms(n)
+    return TailStable(_scalar_or_array(2.0 - 2.0 * ns), _scalar_or_array(2.0 * n - 2.0))

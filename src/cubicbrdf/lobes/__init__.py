@@ -1,0 +1,194 @@
+"""Lobe models: one module per family, numpy only, and the one dispatcher.
+
+========================  =====================================================
+method                    lobe :math:`f(x)`, x the cosine, n the exponent
+========================  =====================================================
+``exact``                 :math:`x^n` (Blinn-Phong with N.H, Phong with R.V)
+``schlick``               :math:`x / (n - n x + x)` (Schlick 1994)
+``power_k``               :math:`\\cos^k(\\sqrt{n/k}\\arccos x)`, option ``k`` (default 4)
+``power_k2/4/8``          presets of ``power_k`` with k = 2, 4, 8
+``sg``                    :math:`e^{-n(1-x)}` (spherical Gaussian, Lagarde 2012)
+``cubic``                 the paper's cubic (epicentre only), option ``form``
+``tail``                  the paper's rational tail, option ``form``
+``combined``              the paper's gg: cubic for x >= q, tail below, option ``form``
+========================  =====================================================
+
+:data:`LOBE_METHODS` maps each name to a :class:`LobeModel`;
+:func:`lobe` and :func:`lobe_derivative` dispatch through it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from .._checks import check_choice, check_options, finish, prepare
+from . import combined, cubic, exact, lagarde2012, power_k, schlick1994, tail
+from ._forms import check_form
+from .combined import combined_lobe, combined_lobe_derivative
+from .cubic import cubic_lobe, cubic_lobe_derivative
+from .exact import exact_lobe, exact_lobe_derivative
+from .lagarde2012 import sg_lobe, sg_lobe_derivative
+from .power_k import power_k_lobe, power_k_lobe_derivative
+from .schlick1994 import schlick_lobe, schlick_lobe_derivative
+from .tail import tail_lobe, tail_lobe_derivative
+
+__all__ = [
+    "LOBE_METHODS",
+    "LobeModel",
+    "combined_lobe",
+    "combined_lobe_derivative",
+    "cubic_lobe",
+    "cubic_lobe_derivative",
+    "exact_lobe",
+    "exact_lobe_derivative",
+    "lobe",
+    "lobe_derivative",
+    "power_k_lobe",
+    "power_k_lobe_derivative",
+    "schlick_lobe",
+    "schlick_lobe_derivative",
+    "sg_lobe",
+    "sg_lobe_derivative",
+    "tail_lobe",
+    "tail_lobe_derivative",
+]
+
+
+@dataclass(frozen=True)
+class LobeModel:
+    """One lobe model: its evaluators, the options it takes and where it comes from.
+
+    Attributes
+    ----------
+    name : str
+        Method name as used by :func:`lobe`, the CLI and every tool.
+    value, derivative : callable
+        Private evaluators ``(x, n, **options)`` on already validated input
+        (clamped ``x`` in its dtype, float64 ``n``).
+    options : mapping
+        Keyword options and their defaults; ``fixed`` holds preset values.
+    label : str
+        Human-readable name for tables and figures.
+    reference : str
+        Where the model comes from.
+    exact_at_one : bool
+        Whether n = 1 gives exactly x.
+    """
+
+    name: str
+    value: Callable[..., Any]
+    derivative: Callable[..., Any]
+    label: str
+    reference: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+    fixed: Mapping[str, Any] = field(default_factory=dict)
+    exact_at_one: bool = True
+
+    def resolve_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
+        """Check ``options`` against this model's and return the full set to pass on."""
+        check_options(f"method {self.name!r}", options, self.options)
+        resolved = {**self.options, **self.fixed, **options}
+        if "form" in resolved:
+            resolved["form"] = check_form(resolved["form"])
+        if "k" in resolved:
+            resolved["k"] = power_k._check_k(resolved["k"])
+        return resolved
+
+
+_PAPER = "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43"
+_FORM = {"form": "stable"}
+
+
+def _power_k_preset(k: float) -> LobeModel:
+    return LobeModel(
+        f"power_k{int(k)}", power_k._value, power_k._derivative, f"power-k (k={int(k)})",
+        "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023", fixed={"k": float(k)},
+        exact_at_one=False,
+    )
+
+
+LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
+    "exact": LobeModel("exact", exact._value, exact._derivative, "exact x^n",
+                       "Phong 1975 / Blinn 1977"),
+    "schlick": LobeModel("schlick", schlick1994._value, schlick1994._derivative, "Schlick 1994",
+                         "Schlick, Graphics Gems IV, 1994"),
+    "power_k": LobeModel("power_k", power_k._value, power_k._derivative, "power-k",
+                         "cos^k of a scaled angle", options={"k": power_k.DEFAULT_K},
+                         exact_at_one=False),
+    "power_k2": _power_k_preset(2),
+    "power_k4": _power_k_preset(4),
+    "power_k8": _power_k_preset(8),
+    "sg": LobeModel("sg", lagarde2012._value, lagarde2012._derivative, "spherical Gaussian",
+                    "Lagarde 2012", exact_at_one=False),
+    "cubic": LobeModel("cubic", cubic._value, cubic._derivative, "cubic (paper)", _PAPER,
+                       options=_FORM),
+    "tail": LobeModel("tail", tail._value, tail._derivative, "rational tail (paper)", _PAPER,
+                      options=_FORM),
+    "combined": LobeModel("combined", combined._value, combined._derivative,
+                          "combined gg (paper)", _PAPER, options=_FORM),
+})
+
+
+def get_model(method: Any) -> LobeModel:
+    """Return the :class:`LobeModel` for a method name (normalised, validated)."""
+    return LOBE_METHODS[check_choice(method, LOBE_METHODS)]
+
+
+def lobe(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
+    r"""Evaluate a specular lobe :math:`f(x; n)` by method name.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine: N.H (Blinn) or R.V (Phong). Clamped to [0, 1]; NaN stays NaN.
+    n : float or array_like
+        Specular exponent, finite and >= 1; broadcasts against ``x``.
+    method : str, default "combined"
+        One of :data:`LOBE_METHODS` (the paper's combined function by default).
+    **options
+        Model options: ``k`` for ``power_k``, ``form`` ("stable" or
+        "monomial") for ``cubic``, ``tail`` and ``combined``. Any other
+        keyword raises TypeError.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        Shape ``broadcast(x, n)``, dtype ``numpy.result_type(x, 1.0)``.
+
+    References
+    ----------
+    Romanyuk et al. (2023), doi:10.31649/1681-7893-2023-46-2-37-43.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> float(lobe(1.0, 25))
+    1.0
+    >>> lobe(np.float32(0.99), 25, method="exact").dtype
+    dtype('float32')
+    >>> round(float(lobe(0.99, 25, method="power_k", k=8)), 4)
+    0.7764
+    """
+    model = get_model(method)
+    resolved = model.resolve_options(options)
+    xa, na, scalar = prepare(x, n)
+    return finish(model.value(xa, na, **resolved), scalar)
+
+
+def lobe_derivative(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
+    r"""Evaluate the derivative :math:`df/dx` of a lobe by method name.
+
+    Same arguments and rules as :func:`lobe`.
+
+    Examples
+    --------
+    >>> float(lobe_derivative(1.0, 25, method="exact"))
+    25.0
+    """
+    model = get_model(method)
+    resolved = model.resolve_options(options)
+    xa, na, scalar = prepare(x, n)
+    return finish(model.derivative(xa, na, **resolved), scalar)

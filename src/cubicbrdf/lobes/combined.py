@@ -1,0 +1,91 @@
+r"""The paper's combined lobe :math:`gg`: the cubic in the epicentre, the tail below.
+
+.. math::
+
+    gg(x) = \begin{cases} f(x) & x \ge q \quad (x^n \ge 1/2) \\
+                           g(x) & x < q \end{cases}
+
+Both pieces meet at :math:`q = 0.5^{1/n}` with value 1/2 and slope
+:math:`n q^{n-1}`, so gg is C1 there. It is exactly 0 at x = 0, 1 at x = 1,
+and x itself at n = 1 (in the stable form also bit for bit).
+
+The stable form is evaluated as :math:`x \cdot \mathrm{select}(t \le 1,\;
+1 + t (H_1 + t H_2),\; 1 / (\alpha + \beta u))` with :math:`u = 1 - x` and
+:math:`t = u / s`; see :mod:`cubicbrdf.lobes.cubic` and
+:mod:`cubicbrdf.lobes.tail` for the pieces.
+
+References
+----------
+Romanyuk et al. (2023), the function "gg"; see :mod:`cubicbrdf.coefficients`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+from ..coefficients import split_point
+from . import cubic, tail
+from ._forms import check_form
+
+__all__ = ["combined_lobe", "combined_lobe_derivative"]
+
+
+def _epicentre(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return x >= np.asarray(split_point(n)).astype(x.dtype)
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    out = np.where(_epicentre(x, n), cubic._value(x, n, form), tail._value(x, n, form))
+    return out.astype(x.dtype, copy=False)
+
+
+def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    out = np.where(_epicentre(x, n), cubic._derivative(x, n, form), tail._derivative(x, n, form))
+    return out.astype(x.dtype, copy=False)
+
+
+def combined_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's combined lobe: cubic where :math:`x \ge q`, rational tail below.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form of both pieces.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``; within [0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.array([0.0, 0.9, 0.99, 1.0])
+    >>> np.round(combined_lobe(x, 25), 4)
+    array([0.    , 0.1657, 0.7821, 1.    ])
+    >>> np.round(x**25, 4)
+    array([0.    , 0.0718, 0.7778, 1.    ])
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n, form), scalar)
+
+
+def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative of :func:`combined_lobe` (continuous: the pieces' slopes agree at q).
+
+    Examples
+    --------
+    >>> round(float(combined_lobe_derivative(1.0, 25)), 3)
+    23.857
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n, form), scalar)

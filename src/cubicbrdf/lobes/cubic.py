@@ -1,0 +1,103 @@
+r"""The paper's cubic for the glare's epicentre (:math:`x^n \ge 1/2`).
+
+.. math:: f(x) = a x^3 + b x^2 + c x + d \approx x^n
+
+with :math:`f(0) = 0`, :math:`f(1) = 1`, :math:`f(q) = 1/2` and
+:math:`f'(q) = n q^{n-1}` at the split point :math:`q = 0.5^{1/n}`
+(coefficients in :mod:`cubicbrdf.coefficients`). Only meant for
+:math:`x \ge q`: below it the cubic is no lobe at all (it overshoots, dips
+below zero and grows like :math:`n^2`), which is why the paper adds a tail.
+
+Two forms of the same polynomial:
+
+- ``form="stable"`` (default): :math:`x (1 + t (H_1 + t H_2))` with
+  :math:`t = (1 - x)/s`, :math:`s = 1 - q`. On [q, 1], 1 - x is exact in
+  float32 and every term is O(1), so float32 stays within ~2e-7 of float64.
+  Exactly 0 at x = 0, 1 at x = 1, and x itself at n = 1.
+- ``form="monomial"``: the paper's Horner form :math:`x (c + x (b + a x))`;
+  a, b, c are O(n^2) with alternating signs, so in float32 it cancels
+  catastrophically for large n (errors ~1e-3 at n = 256, O(1) at n = 10^4).
+
+References
+----------
+Romanyuk et al. (2023), eqs. (1)-(7); see :mod:`cubicbrdf.coefficients`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+from ..coefficients import cubic_coefficients, cubic_stable_coefficients
+from ._forms import check_form
+
+__all__ = ["cubic_lobe", "cubic_lobe_derivative"]
+
+
+def _cast(values, dtype):
+    return [np.asarray(v).astype(dtype) for v in values]
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    if form == "monomial":
+        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype)
+        return x * (c + x * (b + x * a))
+    inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
+    t = (1 - x) * inv_s
+    return x * (1 + t * (h1 + t * h2))
+
+
+def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    if form == "monomial":
+        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype)
+        return c + x * (2 * b + x * (3 * a))
+    inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
+    t = (1 - x) * inv_s
+    # f = x h(t), h = 1 + t (H1 + t H2), dt/dx = -1/s.
+    return (1 + t * (h1 + t * h2)) - x * inv_s * (h1 + 2 * t * h2)
+
+
+def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's cubic :math:`f(x) = a x^3 + b x^2 + c x + d`, meant for :math:`x \ge q`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form (same polynomial): see the module docstring.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> q = split_point(25)
+    >>> float(cubic_lobe(1.0, 25)), round(float(cubic_lobe(q, 25)), 12)
+    (1.0, 0.5)
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n, form), scalar)
+
+
+def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative :math:`f'(x) = 3 a x^2 + 2 b x + c` of :func:`cubic_lobe`.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> q = split_point(25)
+    >>> bool(abs(cubic_lobe_derivative(q, 25) - 25 * q**24) < 1e-12)
+    True
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n, form), scalar)

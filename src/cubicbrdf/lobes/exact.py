@@ -1,0 +1,67 @@
+r"""Exact Phong / Blinn-Phong lobe :math:`x^n`.
+
+With :math:`x = N \cdot H` it is Blinn's (1977) lobe, with
+:math:`x = R \cdot V` Phong's (1975); the function of the cosine is the same.
+
+References
+----------
+B. T. Phong, "Illumination for computer generated pictures", CACM 18(6), 1975.
+J. F. Blinn, "Models of light reflection for computer synthesized pictures",
+SIGGRAPH 1977.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+
+__all__ = ["exact_lobe", "exact_lobe_derivative"]
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return np.power(x, n.astype(x.dtype))
+
+
+def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    nd = n.astype(x.dtype)
+    # n x^(n-1), written so that n = 1 gives exactly 1 also at x = 0.
+    return nd * np.power(x, nd - 1)
+
+
+def exact_lobe(x: Any, n: Any) -> Any:
+    r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine (N.H for Blinn-Phong, R.V for Phong), clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1; broadcasts against ``x``.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> float(exact_lobe(0.5, 2))
+    0.25
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n), scalar)
+
+
+def exact_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
+
+    Examples
+    --------
+    >>> float(exact_lobe_derivative(0.5, 2))
+    1.0
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n), scalar)

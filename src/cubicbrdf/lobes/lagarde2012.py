@@ -1,0 +1,63 @@
+r"""Spherical-Gaussian form of the Blinn-Phong lobe.
+
+.. math:: f(x) = e^{-n (1 - x)}
+
+the first-order expansion of :math:`x^n = e^{n \ln x}` about x = 1, popularised
+for real-time shading by Lagarde (2012). It is the limit of the exact lobe for
+large n, but is not exactly x at n = 1 and is not zero at x = 0 (it is
+:math:`e^{-n}`).
+
+References
+----------
+S. Lagarde, "Spherical Gaussian approximation for Blinn-Phong, Phong and
+Fresnel", blog post, 2012.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+
+__all__ = ["sg_lobe", "sg_lobe_derivative"]
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return np.exp(-n.astype(x.dtype) * (1 - x))
+
+
+def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return n.astype(x.dtype) * _value(x, n)
+
+
+def sg_lobe(x: Any, n: Any) -> Any:
+    r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Examples
+    --------
+    >>> round(float(sg_lobe(0.9, 10)), 6)
+    0.367879
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n), scalar)
+
+
+def sg_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
+
+    Examples
+    --------
+    >>> float(sg_lobe_derivative(1.0, 10))
+    10.0
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n), scalar)

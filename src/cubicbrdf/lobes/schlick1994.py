@@ -1,0 +1,72 @@
+r"""Schlick's (1994) rational substitute for :math:`x^n`.
+
+.. math:: f(x) = \frac{x}{n - n x + x} = \frac{x}{1 + (n - 1)(1 - x)}
+
+The right-hand form is what is evaluated: its denominator is a sum of two
+non-negative terms (no cancellation near x = 1 in float32), and it is exactly
+1 at n = 1, so n = 1 gives exactly x.
+
+References
+----------
+C. Schlick, "A fast alternative to Phong's specular model", Graphics Gems IV,
+1994, pp. 385-387.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+
+__all__ = ["schlick_lobe", "schlick_lobe_derivative"]
+
+
+def _denominator(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return 1 + (n - 1).astype(x.dtype) * (1 - x)
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return x / _denominator(x, n)
+
+
+def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    d = _denominator(x, n)
+    return n.astype(x.dtype) / (d * d)
+
+
+def schlick_lobe(x: Any, n: Any) -> Any:
+    r"""Schlick's lobe :math:`f(x) = x / (n - n x + x)`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> float(schlick_lobe(0.5, 3))
+    0.25
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n), scalar)
+
+
+def schlick_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n / (n - n x + x)^2` of :func:`schlick_lobe`.
+
+    Examples
+    --------
+    >>> float(schlick_lobe_derivative(1.0, 7))
+    7.0
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n), scalar)

@@ -1,0 +1,87 @@
+r"""The paper's rational tail for the attenuation zone (:math:`x^n < 1/2`).
+
+.. math:: g(x) = \frac{x}{A - B x}, \qquad A = 2 n q, \quad B = 2n - 2
+
+matched to :math:`x^n` in value (1/2) and slope at :math:`q = 0.5^{1/n}`.
+
+- ``form="stable"`` (default): :math:`x / (\alpha + \beta (1 - x))` with
+  :math:`\alpha = A - B = 2 - 2ns > 0`, :math:`\beta = B \ge 0`: a sum of two
+  non-negative terms, so no cancellation; exactly x at n = 1.
+- ``form="monomial"``: the paper's :math:`x / (A - B x)`, a difference of two
+  numbers near 2n, which loses :math:`\log_{10} n` digits in float32 near
+  x = 1.
+
+Its derivative is :math:`g'(x) = A / (A - Bx)^2`.
+
+References
+----------
+Romanyuk et al. (2023); see :mod:`cubicbrdf.coefficients`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import finish, prepare
+from ..coefficients import tail_coefficients, tail_stable_coefficients
+from ._forms import check_form
+
+__all__ = ["tail_lobe", "tail_lobe_derivative"]
+
+
+def _denominator(x: np.ndarray, n: np.ndarray, form: str) -> np.ndarray:
+    if form == "monomial":
+        A, B = (np.asarray(v).astype(x.dtype) for v in tail_coefficients(n))
+        return A - B * x
+    alpha, beta = (np.asarray(v).astype(x.dtype) for v in tail_stable_coefficients(n))
+    return alpha + beta * (1 - x)
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    return x / _denominator(x, n, form)
+
+
+def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    A = np.asarray(tail_coefficients(n).A).astype(x.dtype)
+    d = _denominator(x, n, form)
+    return A / (d * d)
+
+
+def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's rational tail :math:`g(x) = x / (A - B x)`, meant for :math:`x < q`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form (same function): see the module docstring.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> round(float(tail_lobe(split_point(25), 25)), 12)
+    0.5
+    >>> float(tail_lobe(0.3, 1))
+    0.3
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n, form), scalar)
+
+
+def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative :math:`g'(x) = A / (A - B x)^2` of :func:`tail_lobe`.
+
+    Examples
+    --------
+    >>> float(tail_lobe_derivative(0.0, 1))
+    1.0
+    """
+    form = check_form(form)
+    x, n, scalar = prepare(x, n)
+    return finish(_derivative(x, n, form), scalar)

@@ -1,0 +1,265 @@
+"""Lobe models: reference values, the paper's conditions, float32, dtype/shape, bad input."""
+
+from __future__ import annotations
+
+import mpmath
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from _reference import mp_reference, mp_split
+import cubicbrdf
+from cubicbrdf import LOBE_METHODS, lobe, lobe_derivative, split_point
+from cubicbrdf.lobes import (
+    combined_lobe,
+    cubic_lobe,
+    exact_lobe,
+    power_k_lobe,
+    schlick_lobe,
+    sg_lobe,
+    tail_lobe,
+)
+
+ALL = sorted(LOBE_METHODS)
+STABLE_PIECES = ("cubic", "tail", "combined")
+
+
+# ---------------------------------------------------------------- reference values
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize("n", [1, 2.5, 5, 25, 100, 256, 1000])
+def test_reference_values(method, n):
+    xs = [0.0, 0.1, 0.5, 0.8, 0.9, 0.95, 0.99, 0.999, 0.99999, 1.0]
+    got = lobe(np.array(xs), n, method)
+    ref = np.array([float(mp_reference(method, x, n)) for x in xs])
+    assert np.allclose(got, ref, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(ref).max()))
+
+
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize("n", [1, 3.5, 25, 256])
+def test_derivative_matches_numerical_derivative(method, n):
+    xs = [0.3, 0.7, 0.95, 0.999]
+    for x in xs:
+        if method.startswith("power_k") and float(mpmath.sqrt(n / 4) * mpmath.acos(x)) > 1.5:
+            continue  # near/after the cut-off the derivative is not smooth
+        if method == "combined" and abs(x - float(split_point(n))) < 1e-6:
+            continue
+        ref = mpmath.diff(lambda t: mp_reference(method, t, n), x)
+        got = float(lobe_derivative(x, n, method))
+        assert got == pytest.approx(float(ref), rel=1e-9, abs=1e-12), (method, n, x)
+
+
+def test_power_k_option_and_presets_agree():
+    x = np.linspace(0, 1, 101)
+    for k in (2, 4, 8):
+        assert np.array_equal(lobe(x, 25, "power_k", k=k), lobe(x, 25, f"power_k{k}"))
+    assert np.array_equal(lobe(x, 25, "power_k"), lobe(x, 25, "power_k4"))
+    assert np.array_equal(power_k_lobe(x, 25, k=2.5), lobe(x, 25, "power_k", k=2.5))
+
+
+@pytest.mark.parametrize(
+    "fn, method",
+    [(exact_lobe, "exact"), (schlick_lobe, "schlick"), (sg_lobe, "sg"), (cubic_lobe, "cubic"),
+     (tail_lobe, "tail"), (combined_lobe, "combined"), (power_k_lobe, "power_k")],
+)
+def test_per_model_functions_equal_dispatcher(fn, method):
+    x = np.linspace(0, 1, 57)
+    assert np.array_equal(fn(x, 17.0), lobe(x, 17.0, method))
+
+
+# ---------------------------------------------------------------- the paper's conditions
+@pytest.mark.parametrize("n", list(range(1, 257)))
+def test_cubic_and_tail_conditions(n):
+    q = split_point(n)
+    assert cubic_lobe(1.0, n) == 1.0
+    assert cubic_lobe(0.0, n) == 0.0
+    assert cubic_lobe(q, n) == pytest.approx(0.5, abs=1e-13)
+    assert tail_lobe(q, n) == pytest.approx(0.5, abs=1e-13)
+    slope = n * q ** (n - 1)
+    assert float(lobe_derivative(q, n, "cubic")) == pytest.approx(slope, rel=1e-10)
+    assert float(lobe_derivative(q, n, "tail")) == pytest.approx(slope, rel=1e-10)
+
+
+@pytest.mark.parametrize("n", list(range(1, 257)))
+def test_combined_is_a_bounded_monotone_c1_lobe(n):
+    q = float(split_point(n))
+    x = np.unique(np.concatenate([np.linspace(0, 1, 4001), np.linspace(q - 1e-3, min(1, q + 1e-3), 401)]))
+    f = combined_lobe(x, n)
+    assert f.min() >= 0 and f.max() <= 1
+    assert np.all(np.diff(f) >= 0), "combined must be non-decreasing"
+    assert combined_lobe(0.0, n) == 0 and combined_lobe(1.0, n) == 1
+    # C1 at q: one-sided values and slopes agree
+    hi, lo = np.nextafter(q, 2.0), np.nextafter(q, -1.0)
+    assert abs(combined_lobe(hi, n) - combined_lobe(lo, n)) < 1e-13
+    assert lobe_derivative(hi, n) == pytest.approx(lobe_derivative(lo, n), rel=1e-9)
+
+
+@pytest.mark.parametrize("method", [m for m in ALL if LOBE_METHODS[m].exact_at_one])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_n_one_gives_exactly_x(method, dtype):
+    x = np.linspace(0, 1, 10001).astype(dtype)
+    if method == "cubic":
+        x = x[x >= 0.5]  # the cubic is a lobe only on its own zone; elsewhere see below
+    assert np.array_equal(lobe(x, 1, method), x)
+
+
+def test_cubic_at_n_one_is_x_everywhere_in_float64():
+    x = np.linspace(0, 1, 10001)
+    assert np.array_equal(cubic_lobe(x, 1), x)
+
+
+def test_models_that_cannot_be_x_at_n_one_say_so():
+    x = np.linspace(0.1, 0.9, 9)
+    for method in ("sg", "power_k2", "power_k4", "power_k8"):
+        assert not LOBE_METHODS[method].exact_at_one
+        assert not np.allclose(lobe(x, 1, method), x)
+
+
+# ---------------------------------------------------------------- float32
+F32_N = np.unique(np.concatenate([np.arange(1, 257), np.geomspace(1, 10_000, 160), [10_000.0]]))
+
+
+def _float32_grid(n):
+    q = float(split_point(n))
+    parts = [
+        np.linspace(0, 1, 4097, dtype=np.float32),
+        np.linspace(max(0, q - 2e-4), min(1, q + 2e-4), 801).astype(np.float32),
+        (1 - np.geomspace(1e-7, 1e-1, 400)).astype(np.float32),
+    ]
+    return np.unique(np.clip(np.concatenate(parts), 0, 1))
+
+
+def _float32_error(method, n, form):
+    x32 = _float32_grid(n)
+    x64 = x32.astype(np.float64)
+    if method == "cubic":
+        keep = x64**n >= 0.5
+        x32, x64 = x32[keep], x64[keep]
+    got = lobe(x32, n, method, form=form)
+    assert got.dtype == np.float32
+    return float(np.max(np.abs(got.astype(np.float64) - lobe(x64, n, method, form=form))))
+
+
+@pytest.mark.parametrize("method", STABLE_PIECES)
+def test_stable_forms_float32_within_1e6_for_n_up_to_10000(method):
+    worst = max(_float32_error(method, n, "stable") for n in F32_N)
+    assert worst <= 1e-6, worst
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.floats(1, 10_000), x=st.floats(0, 1, width=32))
+def test_stable_combined_float32_pointwise(n, x):
+    x32 = np.float32(x)
+    assert abs(float(combined_lobe(x32, n)) - float(combined_lobe(float(x32), n))) <= 1e-6
+
+
+@pytest.mark.parametrize("n, at_least", [(256, 1e-5), (10_000, 0.1)])
+def test_monomial_form_fails_in_float32(n, at_least):
+    # The paper's formulas as written cancel: a, b, c ~ n^2 with alternating
+    # signs, and A - B x subtracts two numbers near 2n.
+    assert _float32_error("combined", n, "monomial") > at_least
+    assert _float32_error("combined", n, "monomial") > 50 * _float32_error("combined", n, "stable")
+
+
+@pytest.mark.parametrize("method", ["schlick", "sg", "exact", "power_k4"])
+def test_peers_are_float32_stable_too(method):
+    worst = 0.0
+    for n in (1, 5, 25, 256, 1000, 10_000):
+        x32 = _float32_grid(n)
+        got = lobe(x32, n, method).astype(np.float64)
+        worst = max(worst, float(np.max(np.abs(got - lobe(x32.astype(np.float64), n, method)))))
+    assert worst <= 1e-6, worst
+
+
+# ---------------------------------------------------------------- dtype and shape
+@pytest.mark.parametrize("method", ALL)
+def test_dtype_rules(method):
+    assert lobe(np.float32(0.9), 10, method).dtype == np.float32
+    assert lobe(np.array([0.9], np.float32), np.float64(10), method).dtype == np.float32
+    assert lobe(np.array([0.9], np.float16), 10, method).dtype == np.float16
+    assert lobe(np.array([0, 1]), 10, method).dtype == np.float64
+    assert lobe(0.9, 10, method).dtype == np.float64
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_shapes_broadcast_and_scalars_stay_scalars(method):
+    x = np.linspace(0, 1, 6).reshape(2, 3, 1)
+    n = np.array([1.0, 5.0, 25.0, 256.0])
+    out = lobe(x, n, method)
+    assert out.shape == (2, 3, 4)
+    for i in range(4):
+        assert np.array_equal(out[..., i], lobe(x[..., 0], n[i], method))
+    scalar = lobe(0.5, 3, method)
+    assert isinstance(scalar, np.floating) and np.ndim(scalar) == 0
+    assert lobe(np.empty((0, 3)), 5, method).shape == (0, 3)
+    assert isinstance(lobe_derivative(0.5, 3, method), np.floating)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_x_is_clamped_and_nan_propagates(method):
+    out = lobe(np.array([-0.5, 1.5, np.nan, -np.inf, np.inf]), 25, method)
+    assert out[0] == lobe(0.0, 25, method) and out[1] == lobe(1.0, 25, method)
+    assert np.isnan(out[2])
+    assert out[3] == lobe(0.0, 25, method) and out[4] == lobe(1.0, 25, method)
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("bad", [0, 0.999, -1, float("nan"), float("inf"), -float("inf")])
+@pytest.mark.parametrize("method", ALL)
+def test_bad_n_is_a_value_error_naming_n(method, bad):
+    with pytest.raises(ValueError, match=r"^n must be a finite real number >= 1, got"):
+        lobe(0.5, bad, method)
+    with pytest.raises(ValueError, match=r"^n must be"):
+        lobe_derivative(0.5, np.array([2.0, bad]), method)
+
+
+@pytest.mark.parametrize("bad", ["5", None, object(), True, np.array(["a"]), 3 + 0j])
+def test_non_numeric_n_is_a_type_error(bad):
+    with pytest.raises(TypeError, match=r"^n must be a real number"):
+        lobe(0.5, bad)
+
+
+@pytest.mark.parametrize("bad", ["0.5", None, 0.5j])
+def test_non_numeric_x_is_a_type_error(bad):
+    with pytest.raises(TypeError, match=r"^x must be a real number"):
+        lobe(bad, 5)
+
+
+def test_unknown_method_lists_the_valid_ones():
+    with pytest.raises(ValueError, match=r"unknown method 'blinn'; valid methods: 'exact', 'schlick'.*'combined'"):
+        lobe(0.5, 5, method="blinn")
+    with pytest.raises(TypeError):
+        lobe(0.5, 5, method=3)
+
+
+def test_method_names_are_normalised_once():
+    assert lobe(0.9, 5, " Power-K8 ") == lobe(0.9, 5, "power_k8")
+    assert lobe(0.9, 5, "COMBINED") == lobe(0.9, 5)
+
+
+@pytest.mark.parametrize(
+    "method, options",
+    [("exact", {"k": 2}), ("combined", {"k": 2}), ("power_k4", {"k": 2}), ("schlick", {"form": "stable"}),
+     ("combined", {"fast": True})],
+)
+def test_unknown_options_are_type_errors(method, options):
+    with pytest.raises(TypeError, match="unexpected keyword option"):
+        lobe(0.5, 5, method, **options)
+
+
+@pytest.mark.parametrize("bad_k", [0, 0.5, float("nan"), -2])
+def test_bad_k(bad_k):
+    with pytest.raises(ValueError, match=r"^k must be"):
+        lobe(0.5, 5, "power_k", k=bad_k)
+    with pytest.raises(ValueError, match=r"^k must be"):
+        power_k_lobe(0.5, 5, k=bad_k)
+
+
+def test_bad_form():
+    with pytest.raises(ValueError, match="unknown form 'horner'.*'stable', 'monomial'"):
+        lobe(0.5, 5, "cubic", form="horner")
+
+
+def test_package_exports():
+    for name in cubicbrdf.__all__:
+        assert hasattr(cubicbrdf, name), name
