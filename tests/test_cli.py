@@ -81,6 +81,6 @@ def test_npy_to_stdout_is_refused(capsys):
 
 
 def test_console_script_runs_demo():
-    proc = subprocess.run([sys.executable, "-m", "cubicbrdf.cli", "demo"], capture_output=True, text=True, check=False)
+    proc = subprocess.run([sys.executable, "-m", "cubicbrdf", "demo"], capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
     assert "combined" in proc.stdout and "exact" in proc.stdout

@@ -1,33 +1,17 @@
-"""The ``cubicbrdf`` command line: parses arguments, calls the library, prints.
-
-Exit codes: 0 success, 2 usage errors and invalid argument values, 1
-failures while running (I/O and the like). Errors go to stderr.
-"""
+"""Core subcommands: ``eval``, ``table`` and ``demo``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
 
 import numpy as np
 
-from . import __version__
-from .lobes import LOBE_METHODS, lobe
-
-__all__ = ["main"]
+from ..lobes import LOBE_METHODS, lobe
+from ._common import UsageError, number
 
 DEMO_N = (5.0, 25.0, 100.0, 256.0)
 DEMO_X = (0.5, 0.9, 0.97, 0.99, 0.999, 1.0)
-
-
-class UsageError(Exception):
-    """A bad argument value found after parsing (exit code 2)."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # argparse exits 2 itself; keep its message, raise instead
-        raise UsageError(f"{self.prog}: {message}")
 
 
 def _format_value(v: np.generic) -> str:
@@ -44,7 +28,7 @@ def _cmd_eval(args: argparse.Namespace) -> int:
 
 
 def _cmd_table(args: argparse.Namespace) -> int:
-    from .tables import TABLE_FORMATS, coefficient_table, save_table
+    from ..tables import TABLE_FORMATS, coefficient_table, save_table
 
     fmt = args.format
     if fmt is None:
@@ -86,24 +70,14 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def _positive_float(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="cubicbrdf", description="Fast specular highlights: the cubic Blinn-Phong approximation of Romanyuk et al. (2023) and its peers.")
-    parser.add_argument("--version", action="version", version=f"cubicbrdf {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add this module's subcommands."""
     p = sub.add_parser("eval", help="evaluate a lobe at cosines X")
     p.add_argument("--method", default="combined", help=f"lobe method: {', '.join(LOBE_METHODS)} (default combined)")
-    p.add_argument("--n", type=_positive_float, required=True, help="specular exponent, >= 1")
-    p.add_argument("--k", type=_positive_float, default=None, help="k of the power_k method")
+    p.add_argument("--n", type=number, required=True, help="specular exponent, >= 1")
+    p.add_argument("--k", type=number, default=None, help="k of the power_k method")
     p.add_argument("--dtype", choices=("float32", "float64"), default="float64")
-    p.add_argument("x", nargs="+", type=_positive_float, metavar="X", help="cosines (clamped to [0, 1])")
+    p.add_argument("x", nargs="+", type=number, metavar="X", help="cosines (clamped to [0, 1])")
     p.set_defaults(func=_cmd_eval)
 
     p = sub.add_parser("table", help="write the coefficient table for integer n")
@@ -114,28 +88,3 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("demo", help="the main job: compare every model")
     p.set_defaults(func=_cmd_demo)
-    return parser
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit code."""
-    parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        return args.func(args)
-    except UsageError as exc:
-        print(str(exc), file=sys.stderr)
-        return 2
-    except (ValueError, TypeError, KeyError) as exc:
-        print(f"cubicbrdf: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f"cubicbrdf: failed: {exc}", file=sys.stderr)
-        return 1
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
