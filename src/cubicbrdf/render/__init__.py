@@ -1,0 +1,1 @@
+"""Rendering: the one GL context factory, scenes, the GL and CPU renderers, comparisons."""

@@ -1,0 +1,63 @@
+"""The only place in cubicbrdf where an OpenGL context is created.
+
+Headless, through EGL: Mesa's llvmpipe on machines without a GPU, the GPU's
+driver where there is one. ``moderngl.create_context(standalone=True,
+backend="egl")`` is used because without ``backend="egl"`` and without a
+``DISPLAY`` context creation fails with "XOpenDisplay: cannot open display".
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["GL_INSTALL_HINT", "GLUnavailableError", "create_context", "describe_context"]
+
+GL_INSTALL_HINT = (
+    "cubicbrdf renders headless through EGL; on Debian/Ubuntu install Mesa's software "
+    "rasteriser with: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
+    "(scripts/bootstrap does this)"
+)
+
+
+class GLUnavailableError(RuntimeError):
+    """No OpenGL 3.3 context could be created; the message says what is missing."""
+
+
+def create_context(require: int = 330) -> Any:
+    """Create a standalone, headless OpenGL context through EGL.
+
+    Parameters
+    ----------
+    require : int, default 330
+        Minimum OpenGL version (330 = 3.3 core).
+
+    Returns
+    -------
+    moderngl.Context
+        The caller owns it and must ``release()`` it.
+
+    Raises
+    ------
+    GLUnavailableError
+        With the underlying error ("libEGL.so.1 not loaded", "found 0
+        devices", "eglInitialize failed", ...) and how to install what is
+        missing.
+    """
+    try:
+        import moderngl
+    except ImportError as exc:  # pragma: no cover - moderngl is a dependency
+        raise GLUnavailableError(f"moderngl is not installed ({exc}); pip install moderngl") from exc
+    try:
+        return moderngl.create_context(standalone=True, backend="egl", require=require)
+    except Exception as exc:  # moderngl raises plain Exception subclasses from its C core
+        raise GLUnavailableError(f"no OpenGL {require // 100}.{require % 100 // 10} context through EGL: {exc}. {GL_INSTALL_HINT}") from exc
+
+
+def describe_context(ctx: Any) -> dict[str, str]:
+    """Renderer, vendor and version strings of a context, for reports."""
+    info = ctx.info
+    return {
+        "renderer": str(info.get("GL_RENDERER", "")),
+        "vendor": str(info.get("GL_VENDOR", "")),
+        "version": str(info.get("GL_VERSION", "")),
+    }
