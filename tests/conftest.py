@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+
 import numpy as np
 import pytest
 
@@ -9,3 +12,44 @@ import pytest
 @pytest.fixture
 def rng():
     return np.random.default_rng(20231)
+
+
+def _require(what: str, reason: str):
+    """Skip outside CI; fail in CI (CI=true), so tests that need a system part never silently stop running."""
+    if os.environ.get("CI"):
+        pytest.fail(f"{what} is required in CI: {reason}")
+    pytest.skip(f"{what} unavailable: {reason}")
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """The one GL context of the test session (EGL; llvmpipe without a GPU)."""
+    from cubicbrdf.render.context import GLUnavailableError, create_context
+
+    try:
+        ctx = create_context()
+    except GLUnavailableError as exc:
+        _require("an OpenGL 3.3 context", str(exc))
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture
+def gl(gl_context):
+    """The session context, checked for GL errors before and after the test."""
+    assert gl_context.error == "GL_NO_ERROR"
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="session")
+def tool():
+    """Path of a system tool (glslangValidator, spirv-val, cc); skip/fail as for GL."""
+
+    def find(name: str) -> str:
+        path = shutil.which(name)
+        if path is None:
+            _require(name, f"{name} not on PATH (scripts/bootstrap installs it)")
+        return path
+
+    return find

@@ -103,7 +103,7 @@ def normalise_name(name: Any, what: str = "method") -> str:
 
 
 def check_choice(name: Any, choices: Iterable[str], what: str = "method") -> str:
-    """Normalise ``name`` and check it is one of ``choices``.
+    """Normalise ``name`` and return the one of ``choices`` it names (compared normalised).
 
     Examples
     --------
@@ -114,12 +114,13 @@ def check_choice(name: Any, choices: Iterable[str], what: str = "method") -> str
     ...
     ValueError: unknown method 'cubik'; valid methods: 'exact', 'combined'
     """
-    key = normalise_name(name, what)
     choices = list(choices)
-    if key not in choices:
+    canonical = {normalise_name(c, what): c for c in choices}
+    key = normalise_name(name, what)
+    if key not in canonical:
         valid = ", ".join(repr(c) for c in choices)
         raise ValueError(f"unknown {what} {name!r}; valid {what}s: {valid}")
-    return key
+    return canonical[key]
 
 
 def check_options(owner: str, options: Mapping[str, Any], allowed: Iterable[str]) -> None:

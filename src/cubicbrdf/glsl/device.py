@@ -14,9 +14,9 @@ import numpy as np
 
 from . import library_source, shader_lobe, shader_uniforms
 
-__all__ = ["GLLobeEvaluator"]
+__all__ = ["VERTEX_SHADER", "GLLobeEvaluator"]
 
-_VERTEX = """#version 330 core
+VERTEX_SHADER = """#version 330 core
 void main() {
     // one triangle that covers the viewport
     vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
@@ -51,7 +51,6 @@ class GLLobeEvaluator:
         self.ctx = ctx
         self.width = int(width)
         self._programs: dict[str, Any] = {}
-        self._vao: dict[str, Any] = {}
 
     def _program(self, key: str) -> Any:
         if key not in self._programs:
@@ -59,9 +58,7 @@ class GLLobeEvaluator:
 
             lobe = SHADER_LOBES[key]
             source = _FRAGMENT.format(library=library_source([key]), struct=lobe.struct, function=lobe.function)
-            prog = self.ctx.program(vertex_shader=_VERTEX, fragment_shader=source)
-            self._programs[key] = prog
-            self._vao[key] = self.ctx.vertex_array(prog, [])
+            self._programs[key] = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
         return self._programs[key]
 
     def evaluate(self, x: Any, n: float, method: str = "combined", **options: Any) -> np.ndarray:
@@ -73,42 +70,60 @@ class GLLobeEvaluator:
             float32 values shaped like ``x``.
         """
         lobe = shader_lobe(method, **options)
-        uniforms = shader_uniforms(method, n, **options)
+        uniforms = {f"u_lobe.{k}": v for k, v in shader_uniforms(method, n, **options).items()}
         x = np.asarray(x, dtype=np.float32)
-        flat = x.ravel()
-        rows = max(1, -(-flat.size // self.width))
-        packed = np.zeros(rows * self.width, np.float32)
-        packed[: flat.size] = flat
-        prog = self._program(lobe.key)
-        for field, value in uniforms.items():
-            name = f"u_lobe.{field}"
-            if name in prog:  # a driver may drop a field the function does not read
-                prog[name].value = float(value)
-        src = self.ctx.texture((self.width, rows), 1, packed.tobytes(), dtype="f4")
+        out = self.run(self._program(lobe.key), x[..., None], 1, uniforms)
+        return out[..., 0]
+
+    def run(self, prog: Any, inputs: np.ndarray, out_components: int, uniforms: dict[str, Any]) -> np.ndarray:
+        """Run a fragment program once per input texel and read its float outputs back.
+
+        ``inputs`` has shape ``(..., c)`` with c in 1..4; texel i of the
+        sampler ``u_x`` holds ``inputs[i]``. The program writes
+        ``out_components`` floats per texel. Uniforms a driver optimised away
+        are skipped.
+        """
+        inputs = np.asarray(inputs, dtype=np.float32)
+        comps = inputs.shape[-1]
+        flat = inputs.reshape(-1, comps)
+        rows = max(1, -(-flat.shape[0] // self.width))
+        packed = np.zeros((rows * self.width, comps), np.float32)
+        packed[: flat.shape[0]] = flat
+        for name, value in uniforms.items():
+            if name in prog:
+                prog[name].value = value
+        src = self.ctx.texture((self.width, rows), comps, packed.tobytes(), dtype="f4")
         src.filter = (self.ctx.NEAREST, self.ctx.NEAREST)
-        dst = self.ctx.texture((self.width, rows), 1, dtype="f4")
+        dst = self.ctx.texture((self.width, rows), out_components, dtype="f4")
         fbo = self.ctx.framebuffer(color_attachments=[dst])
+        vao = self.ctx.vertex_array(prog, [])
         try:
             fbo.use()
             self.ctx.viewport = (0, 0, self.width, rows)
             src.use(0)
             if "u_x" in prog:
                 prog["u_x"].value = 0
-            self._vao[lobe.key].render(vertices=3)
-            out = np.frombuffer(fbo.read(components=1, dtype="f4"), np.float32)
+            vao.render(vertices=3)
+            raw = np.frombuffer(fbo.read(components=out_components, dtype="f4"), np.float32)
         finally:
+            vao.release()
             fbo.release()
             dst.release()
             src.release()
-        return out[: flat.size].reshape(x.shape).copy()
+        out = raw.reshape(-1, out_components)[: flat.shape[0]]
+        return out.reshape(inputs.shape[:-1] + (out_components,)).copy()
+
+    def program(self, fragment_shader: str) -> Any:
+        """Compile a fragment shader (with the full-screen vertex shader); owned by this evaluator."""
+        key = f"custom:{hash(fragment_shader)}"
+        if key not in self._programs:
+            self._programs[key] = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=fragment_shader)
+        return self._programs[key]
 
     def release(self) -> None:
         """Release every program and vertex array this evaluator created."""
-        for vao in self._vao.values():
-            vao.release()
         for prog in self._programs.values():
             prog.release()
-        self._vao.clear()
         self._programs.clear()
 
     def __enter__(self) -> GLLobeEvaluator:

@@ -1,0 +1,46 @@
+"""``cubicbrdf export``: the lobe models as GLSL, GLSL ES, HLSL, C, JSON or a BRDF Explorer file."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from ..glsl.export import EXPORT_FORMATS, export_source
+from ..lobes import LOBE_METHODS
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".part")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    text = export_source(args.model, args.format, shader=args.shader, table=args.table, cosine=args.cosine)
+    if args.output is None:
+        sys.stdout.write(text)
+    else:
+        path = Path(args.output)
+        _write_atomically(path, text)
+        print(f"wrote {args.format} ({len(text.splitlines())} lines) to {path}", file=sys.stderr)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``export`` subcommand."""
+    p = sub.add_parser("export", help="export lobe models as shader code, C, JSON or a BRDF Explorer file")
+    p.add_argument("--model", default="combined", help=f"a lobe method ({', '.join(LOBE_METHODS)}) or 'all'")
+    p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
+    p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
+    p.add_argument("--shader", action="store_true", help="a complete fragment shader instead of a library")
+    table = p.add_mutually_exclusive_group()
+    table.add_argument("--table", dest="table", action="store_true", default=None,
+                       help="include the coefficient table for n in [1, 256] (default for c)")
+    table.add_argument("--no-table", dest="table", action="store_false", help="leave the table out")
+    p.add_argument("--cosine", default="blinn", choices=("blinn", "phong"), help="cosine of the --shader example")
+    p.set_defaults(func=_cmd_export)

@@ -1,0 +1,145 @@
+"""Disney BRDF Explorer ``.brdf`` files for the lobe models.
+
+BRDF Explorer (github.com/wdas/brdf) loads "analytic" BRDFs: a parameter
+block that becomes sliders and uniforms, and GLSL defining
+``vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)`` that it pastes into
+``#version 410 core`` templates. Its traps, all handled here:
+
+- every line starting with ``#`` is dropped by its parser, so the file has
+  no preprocessor lines (the package's GLSL has none);
+- template names (gamma, exposure, thetaH, ...) are not used;
+- the application has no host code, so this one format computes the
+  coefficients in the shader from the slider n (``from_n.glsl``), guarding
+  the q - 1 cancellation that the missing expm1 would cause.
+
+Parameters: ``n`` (1 to 1000), ``useApproximation`` (off: exact pow, for
+side-by-side comparison), ``specColor``; with ``model="all"`` also ``model``
+(an index; the shader's comments list the names) and ``k`` for power-k.
+"""
+
+from __future__ import annotations
+
+import re
+
+from .._checks import normalise_name
+from ..lobes import LOBE_METHODS, get_model
+from . import glsl_source, library_source, shader_lobe
+
+__all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_file", "parse_brdf"]
+
+RESERVED_NAMES = frozenset(
+    "gamma brightness exposure incidentVector incidentTheta incidentPhi useNDotL useLogPlot drawColor "
+    "colorMask thetaH thetaD phiD phiV nSamples".split()
+)
+
+BRDF_EXPLORER_MODELS = tuple(LOBE_METHODS)
+"""Models of the ``model="all"`` file, in the order of its ``model`` parameter."""
+
+
+def _from_n_blocks() -> dict[str, str]:
+    """from_n.glsl split into its functions: name -> source."""
+    blocks = {}
+    for block in re.split(r"\n\s*\n", glsl_source("from_n")):
+        m = re.search(r"^\w+ (cubicbrdf_\w+)\(", block, re.M)
+        if m:
+            blocks[m.group(1)] = block.strip()
+    return blocks
+
+
+def _coefficient_call(method: str) -> str:
+    model = get_model(method)
+    family = "power_k" if model.name.startswith("power_k") else model.name
+    if family == "power_k":
+        k = model.fixed.get("k")
+        return f"cubicbrdf_power_k_from_n(n, {float(k)!r})" if k else "cubicbrdf_power_k_from_n(n, k)"
+    return f"cubicbrdf_{family}_from_n(n)"
+
+
+def _needed_from_n(calls: list[str]) -> str:
+    blocks = _from_n_blocks()
+    wanted: list[str] = []
+
+    def visit(name: str) -> None:
+        if name in wanted:
+            return
+        for other in blocks:
+            if other != name and re.search(rf"\b{other}\(", blocks[name]):
+                visit(other)
+        wanted.append(name)
+
+    for call in calls:
+        visit(call.split("(")[0])
+    return "\n\n".join(blocks[name] for name in wanted)
+
+
+def brdf_file(model: str = "combined") -> str:
+    """The text of a ``.brdf`` file for one model, or for ``"all"`` with a model selector.
+
+    Examples
+    --------
+    >>> text = brdf_file("combined")
+    >>> text.splitlines()[0]
+    'analytic'
+    >>> any(line.startswith("#") for line in text.splitlines())
+    False
+    """
+    methods = list(BRDF_EXPLORER_MODELS) if normalise_name(model, "model") == "all" else [get_model(model).name]
+    lobes = [shader_lobe(m) for m in methods]
+    calls = [_coefficient_call(m) for m in methods]
+    params = ["float n 1 1000 100", "bool useApproximation 1", "color specColor 1 1 1"]
+    if len(methods) > 1:
+        params.insert(1, f"float model 0 {len(methods) - 1} {methods.index('combined')}")
+    if any(c.endswith("(n, k)") for c in calls):
+        params.insert(-1, "float k 1 16 4")
+    if len(methods) == 1:
+        approx = f"{lobes[0].function}(x, {calls[0]})"
+        legend = f"// model: {methods[0]} ({get_model(methods[0]).label})"
+    else:
+        approx = "0.0"
+        for i in reversed(range(len(methods))):
+            approx = f"(m == {i} ? {lobes[i].function}(x, {calls[i]}) : {approx})"
+        legend = "\n".join(f"// model {i}: {m} ({get_model(m).label})" for i, m in enumerate(methods))
+    keys = [lobe.key for lobe in lobes]
+    if "combined" in methods:  # cubicbrdf_combined_from_n builds on the pieces' structs
+        keys += ["cubic", "tail"]
+    selector = "\n    int m = int(model + 0.5);" if len(methods) > 1 else ""
+    shader = f"""{library_source(keys)}
+{_needed_from_n(calls)}
+
+{legend}
+vec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )
+{{
+    // no highlight when the light or the viewer is below the surface
+    if (dot(N, L) <= 0.0 || dot(N, V) <= 0.0)
+        return vec3(0.0);
+    float x = max(dot(N, normalize(L + V)), 0.0);{selector}
+    float f = useApproximation ? {approx} : pow(x, n);
+    return specColor * f;
+}}"""
+    text = "analytic\n\n::begin parameters\n" + "\n".join(params) + "\n::end parameters\n\n"
+    text += "::begin shader\n" + shader + "\n::end shader\n"
+    return text
+
+
+def parse_brdf(text: str) -> tuple[list[tuple[str, str, list[str]]], str]:
+    """Parse a ``.brdf`` file as BRDF Explorer does: ``(parameters, shader)``.
+
+    Lines starting with ``#`` are dropped everywhere (as its parser does);
+    each parameter is ``(type, name, values)``.
+    """
+    lines = [line for line in text.splitlines() if not line.lstrip().startswith("#")]
+    if not lines or lines[0].strip() != "analytic":
+        raise ValueError("a BRDF Explorer file starts with the line 'analytic'")
+    body = "\n".join(lines)
+    params_m = re.search(r"::begin parameters\n(.*?)::end parameters", body, re.S)
+    shader_m = re.search(r"::begin shader\n(.*?)::end shader", body, re.S)
+    if not params_m or not shader_m:
+        raise ValueError("missing '::begin parameters' or '::begin shader' section")
+    params = []
+    for line in params_m.group(1).splitlines():
+        if line.strip():
+            kind, name, *values = line.split()
+            if name in RESERVED_NAMES:
+                raise ValueError(f"parameter name {name!r} is reserved by BRDF Explorer's templates")
+            params.append((kind, name, values))
+    return params, shader_m.group(1)

@@ -1,0 +1,354 @@
+"""Shader export: every dialect compiles (each function called), GL and C agree with numpy."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+from cubicbrdf import lobe, split_point
+from cubicbrdf.cli import main
+from cubicbrdf.glsl import SHADER_LOBES, library_source, operation_counts, shader_lobe, shader_uniforms
+from cubicbrdf.glsl.brdf_explorer import BRDF_EXPLORER_MODELS, RESERVED_NAMES, brdf_file, parse_brdf
+from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.glsl.export import EXPORT_FORMATS, export_source, table_source
+from cubicbrdf.glsl.translate import _C_NAMES, to_dialect
+
+N_VALUES = (1, 2, 5, 25, 100, 256, 1000)
+SIGNATURE = re.compile(r"^(?:static inline )?(\w+) (cubicbrdf_\w+)\(([^)]*)\)\s*\{", re.M)
+
+
+def _method_form(key):
+    method, _, form = key.partition(":")
+    return method, ({"form": form} if form else {})
+
+
+# ------------------------------------------------------------ compile every function
+def _caller(library: str, dialect: str) -> str:
+    """A fragment shader that calls every cubicbrdf_* function of ``library`` and uses each result."""
+    structs = sorted(set(re.findall(r"^struct (\w+)", library, re.M)))
+    uniforms = [f"uniform {s} u_{s};" for s in structs] + ["uniform float u_v;", "uniform int u_n;"]
+    terms = []
+    for ret, name, params in SIGNATURE.findall(library):
+        args = []
+        for param in filter(None, (p.strip() for p in params.split(","))):
+            ptype = param.split()[0]
+            args.append({"float": "u_v", "int": "u_n"}.get(ptype, f"u_{ptype}"))
+        call = f"{name}({', '.join(args)})"
+        if ret != "float":  # a struct: use its first field
+            field = re.search(rf"struct {ret} \{{\s*float (\w+);", library).group(1)
+            call = f"{call}.{field}"
+        terms.append(call)
+    assert terms, "no functions found"
+    body = " + ".join(terms)
+    if dialect == "hlsl":
+        cbuffer = "cbuffer U : register(b0) {\n" + "\n".join(u.replace("uniform ", "") for u in uniforms) + "\n};"
+        return f"{library}\n{cbuffer}\nfloat4 main() : SV_Target {{ return float4({body}, 0.0, 0.0, 1.0); }}\n"
+    version = "#version 300 es\nprecision highp float;\nprecision highp int;" if dialect == "glsl-es" else "#version 330 core"
+    return f"{version}\n{library}\n" + "\n".join(uniforms) + f"\nout vec4 o;\nvoid main() {{ o = vec4({body}); }}\n"
+
+
+def _glslang(tool, tmp_path, source: str, dialect: str, stage="frag"):
+    if dialect == "hlsl":
+        src = tmp_path / "test.hlsl"
+        src.write_text(source)
+        spv = tmp_path / "test.spv"
+        cmd = [tool("glslangValidator"), "-D", "-e", "main", "-S", stage, "-V", "-o", str(spv), str(src)]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        assert res.returncode == 0, res.stdout + res.stderr
+        res = subprocess.run([tool("spirv-val"), str(spv)], capture_output=True, text=True)
+        assert res.returncode == 0, res.stdout + res.stderr
+        return
+    src = tmp_path / f"test.{stage}"
+    src.write_text(source)
+    res = subprocess.run([tool("glslangValidator"), str(src)], capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+
+
+@pytest.mark.parametrize("dialect", ["glsl", "glsl-es", "hlsl"])
+def test_every_function_of_every_model_compiles(tool, tmp_path, dialect):
+    library = export_source("all", dialect, table=True)
+    source = _caller(library, dialect)
+    names = {name for _, name, _ in SIGNATURE.findall(library)}
+    # every lobe function and every table lookup is in the caller
+    assert {lobe.function for lobe in SHADER_LOBES.values()} <= names
+    assert {"cubicbrdf_combined_table", "cubicbrdf_cubic_table", "cubicbrdf_tail_table"} <= names
+    _glslang(tool, tmp_path, source, dialect)
+
+
+def test_a_broken_function_is_caught(tool, tmp_path):
+    # the harness itself must be able to fail: an undefined identifier in one function
+    library = export_source("tail", "glsl").replace("c.beta * (1.0 - x)", "c.beta * (1.0 - y)")
+    with pytest.raises(AssertionError):
+        _glslang(tool, tmp_path, _caller(library, "glsl"), "glsl")
+
+
+@pytest.mark.parametrize("dialect", ["glsl", "glsl-es", "hlsl"])
+@pytest.mark.parametrize(
+    "model, cosine",
+    [(m, "blinn") for m in sorted(BRDF_EXPLORER_MODELS)] + [("combined", "phong"), ("exact", "phong")],
+)
+def test_example_fragment_shaders_compile(tool, tmp_path, dialect, model, cosine):
+    _glslang(tool, tmp_path, export_source(model, dialect, shader=True, cosine=cosine), dialect)
+
+
+def test_library_has_no_preprocessor_lines_and_one_copy_per_file():
+    src = library_source(list(SHADER_LOBES))
+    assert not [line for line in src.splitlines() if line.lstrip().startswith("#")]
+    assert src.count("struct CubicbrdfCombined {") == 1
+
+
+def test_hlsl_and_c_are_translations_of_the_glsl():
+    glsl = library_source(["power_k8", "combined"])
+    hlsl_code = "\n".join(line.partition("//")[0] for line in to_dialect(glsl, "hlsl").splitlines())
+    assert "atan2(" in hlsl_code and "atan(" not in hlsl_code.replace("atan2(", "")
+    c = to_dialect(glsl, "c")
+    assert "typedef struct CubicbrdfCombined {" in c and "} CubicbrdfCombined;" in c
+    assert "1.0f - x" in c and "atan2f(" in c
+    # the dialects differ only by the documented token mapping
+    inverse = {v: k for k, v in _C_NAMES.items()} | {"atan2f": "atan", "atanf": "atan"}
+    back = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: inverse.get(m.group(0), m.group(0)), c)
+    back = re.sub(r"(\d)f\b", r"\1", back).replace("static inline ", "")
+    back = re.sub(r"typedef struct (\w+) \{(.*?)\} \1;", r"struct \1 {\2};", back, flags=re.S)
+    assert back == glsl
+
+
+# ------------------------------------------------------------ numeric equivalence on the GL device
+@pytest.fixture(scope="module")
+def evaluator(gl_context):
+    with GLLobeEvaluator(gl_context) as ev:
+        yield ev
+
+
+def _grid():
+    x = np.linspace(0, 1, 20001, dtype=np.float32)
+    return np.unique(np.concatenate([x, (1 - np.geomspace(1e-7, 1e-2, 300)).astype(np.float32)]))
+
+
+def _tolerance(method: str, form: str | None, n: float, x: np.ndarray, ref: np.ndarray):
+    if method == "exact":
+        # GLSL: pow(x, y) = exp2(y log2 x), exp2 within (3 + 2|y log2 x|) ulp and
+        # log2 within 2^-21 absolute on [0.5, 2], 3 ulp elsewhere.
+        with np.errstate(divide="ignore"):
+            arg = np.abs(n * np.log2(x.astype(np.float64)))
+        arg = np.where(np.isfinite(arg), arg, 0)
+        return ref * (np.log(2) * n * 2.0**-21 + (3 + 2 * arg) * 2.0**-23) + 1e-7
+    if method.startswith("power_k"):
+        # GLSL leaves atan/cos precision to the implementation; the angle's error
+        # is multiplied by sqrt(n/k). Measured on llvmpipe: <= 1.6e-5.
+        return 5e-5
+    return 1e-5
+
+
+@pytest.mark.parametrize("key", sorted(k for k in SHADER_LOBES if ":" not in k))
+def test_gl_matches_numpy(evaluator, key):
+    method, options = _method_form(key)
+    x = _grid()
+    worst = 0.0
+    for n in N_VALUES:
+        got = evaluator.evaluate(x, n, method, **options).astype(np.float64)
+        ref = lobe(x.astype(np.float64), n, method, **options)
+        keep = (x.astype(np.float64) ** n >= 0.5) if method == "cubic" else np.ones(x.shape, bool)
+        err = np.abs(got - ref)[keep]
+        tol = _tolerance(method, None, n, x, ref)
+        tol = tol[keep] if np.ndim(tol) else tol
+        assert np.all(err <= tol), (key, n, float(err.max()))
+        worst = max(worst, float(err.max()))
+    if method in ("cubic", "tail", "combined", "schlick", "sg"):
+        assert worst <= 1e-6  # these really are float32-accurate on the device
+
+
+def test_monomial_form_fails_on_the_device_at_large_n(evaluator):
+    x = _grid()
+    errors = {}
+    for n in (25, 256, 1000):
+        for form in ("stable", "monomial"):
+            got = evaluator.evaluate(x, n, "combined", form=form).astype(np.float64)
+            errors[n, form] = float(np.max(np.abs(got - lobe(x.astype(np.float64), n, "combined"))))
+    assert errors[1000, "monomial"] > 1e-2 and errors[256, "monomial"] > 1e-3
+    assert errors[1000, "stable"] < 1e-6 and errors[256, "stable"] < 1e-6
+
+
+def test_table_lookup_on_the_device(evaluator):
+    fragment = (
+        "#version 330 core\n" + library_source(["combined"]) + table_source("glsl", ("CubicbrdfCombined",))
+        + "\nuniform sampler2D u_x;\nout float result;\nvoid main() {\n"
+        "    vec2 p = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).rg;\n"
+        "    result = cubicbrdf_combined(p.x, cubicbrdf_combined_table(int(p.y)));\n}\n"
+    )
+    prog = evaluator.program(fragment)
+    x = _grid()[::7]
+    for n in (1, 2, 25, 100, 256):
+        inputs = np.stack([x, np.full_like(x, n)], axis=-1)
+        got = evaluator.run(prog, inputs, 1, {})[..., 0].astype(np.float64)
+        assert np.max(np.abs(got - lobe(x.astype(np.float64), n))) <= 1e-6
+
+
+# ------------------------------------------------------------ BRDF Explorer
+def _brdf_wrapper(text: str, stage: str, directions: bool) -> str:
+    """Wrap a .brdf shader the way BRDF Explorer does: #version 410 core, parameters as uniforms."""
+    params, shader = parse_brdf(text)
+    decl = {"float": "float", "bool": "bool", "color": "vec3"}
+    uniforms = "\n".join(f"uniform {decl[kind]} {name};" for kind, name, _ in params)
+    head = f"#version 410 core\n{uniforms}\n{shader}\n"
+    if stage == "vert":
+        return head + "in vec3 p;\nout vec3 c;\nvoid main() { c = BRDF(p, vec3(0,0,1), vec3(0,0,1), vec3(1,0,0), vec3(0,1,0)); gl_Position = vec4(p, 1.0); }\n"
+    if not directions:
+        return head + "out vec4 o;\nvoid main() { o = vec4(BRDF(vec3(0,0,1), vec3(0,0,1), vec3(0,0,1), vec3(1,0,0), vec3(0,1,0)), 1.0); }\n"
+    # each texel: (theta_h, beta); H at theta_h from N, L and V symmetric about H
+    return head + (
+        "uniform sampler2D u_x;\nout vec2 result;\nvoid main() {\n"
+        "    vec2 p = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).rg;\n"
+        "    vec3 N = vec3(0.0, 0.0, 1.0);\n"
+        "    vec3 H = vec3(sin(p.x), 0.0, cos(p.x));\n"
+        "    vec3 T = vec3(0.0, 1.0, 0.0);\n"
+        "    vec3 V = H * cos(p.y) + T * sin(p.y);\n"
+        "    vec3 L = H * cos(p.y) - T * sin(p.y);\n"
+        "    result = vec2(max(dot(N, normalize(L + V)), 0.0), BRDF(L, V, N, vec3(1, 0, 0), T).g);\n}\n"
+    )
+
+
+@pytest.mark.parametrize("model", ["combined", "all", "exact", "power_k"])
+def test_brdf_file_format(model):
+    text = brdf_file(model)
+    assert text.startswith("analytic\n")
+    params, shader = parse_brdf(text)
+    names = {name for _, name, _ in params}
+    assert {"n", "useApproximation", "specColor"} <= names and not names & RESERVED_NAMES
+    assert ("float", "n", ["1", "1000", "100"]) in params
+    assert "vec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )" in shader
+    assert not [line for line in text.splitlines() if line.lstrip().startswith("#")]
+    declared = set(re.findall(r"\b(?:float|bool|vec3|int) (\w+)\b", shader))
+    assert not declared & RESERVED_NAMES
+    if model == "all":
+        assert ("float", "model", ["0", str(len(BRDF_EXPLORER_MODELS) - 1), str(BRDF_EXPLORER_MODELS.index("combined"))]) in params
+
+
+@pytest.mark.parametrize("model", ["combined", "all"])
+@pytest.mark.parametrize("stage", ["vert", "frag"])
+def test_brdf_file_compiles_in_a_410_template(tool, tmp_path, model, stage):
+    _glslang(tool, tmp_path, _brdf_wrapper(brdf_file(model), stage, directions=False), "glsl", stage=stage)
+
+
+@pytest.mark.parametrize("model", ["combined", "all"])
+def test_brdf_file_matches_numpy_on_the_device(gl_context, evaluator, model):
+    if gl_context.version_code < 410:
+        pytest.skip("needs OpenGL 4.1 for BRDF Explorer's #version 410 core")
+    prog = evaluator.program(_brdf_wrapper(brdf_file(model), "frag", directions=True))
+    theta = np.linspace(0, 1.55, 3001)
+    beta = np.full_like(theta, 0.3)
+    inputs = np.stack([theta, beta], axis=-1).astype(np.float32)
+    methods = BRDF_EXPLORER_MODELS if model == "all" else (model,)
+    for index, method in enumerate(methods):
+        for n in (1, 5, 25, 100, 256, 1000):
+            for approx in (True, False):
+                uniforms = {"n": float(n), "useApproximation": approx, "specColor": (1.0, 1.0, 1.0),
+                            "model": float(index), "k": 4.0}
+                out = evaluator.run(prog, inputs, 2, uniforms).astype(np.float64)
+                x, f = out[:, 0], out[:, 1]
+                ref = lobe(x, n, method if approx else "exact")
+                if method == "cubic" and approx:
+                    keep = x**n >= 0.5
+                    f, ref = f[keep], ref[keep]
+                tol = 1e-4 if approx else _tolerance("exact", None, n, x, ref)
+                assert np.all(np.abs(f - ref) <= tol), (method, n, approx, float(np.max(np.abs(f - ref))))
+
+
+# ------------------------------------------------------------ C header
+def test_c_header_compiles_and_agrees(tool, tmp_path):
+    header = tmp_path / "cubicbrdf.h"
+    header.write_text(export_source("all", "c"))
+    x = _grid()[::13]
+    xs = ", ".join(f"{v!r}f" for v in x.astype(float).tolist())
+    blocks, expected = [], []
+    for key, sl in SHADER_LOBES.items():
+        method, options = _method_form(key)
+        for n in (1, 5, 25, 256, 1000):
+            fields = ", ".join(f".{k} = {v!r}f" for k, v in shader_uniforms(method, n, **options).items())
+            blocks.append(f'{{ {sl.struct} c = {{{fields}}}; for (int i = 0; i < NX; ++i) printf("%.9g\\n", {sl.function}(xs[i], c)); }}')
+            ref = lobe(x.astype(np.float64), n, method, **options)
+            expected.append((key, n, ref, (x.astype(np.float64) ** n >= 0.5) if method == "cubic" else np.ones(x.shape, bool)))
+    # table lookups too
+    blocks.append('for (int n = 1; n <= 256; n += 51) for (int i = 0; i < NX; ++i) printf("%.9g\\n", cubicbrdf_combined(xs[i], cubicbrdf_combined_table(n)));')
+    for n in range(1, 257, 51):
+        expected.append(("table", n, lobe(x.astype(np.float64), n), np.ones(x.shape, bool)))
+    program = tmp_path / "t.c"
+    program.write_text(
+        f'#include <stdio.h>\n#include "cubicbrdf.h"\n#define NX {x.size}\nstatic const float xs[NX] = {{{xs}}};\n'
+        "int main(void) {\n" + "\n".join(blocks) + "\nreturn 0;\n}\n"
+    )
+    exe = tmp_path / "t"
+    res = subprocess.run([tool("cc"), "-std=c99", "-O2", "-Wall", "-Werror", "-o", str(exe), str(program), "-lm"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    values = np.array(subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split(), float)
+    values = values.reshape(len(expected), x.size)
+    for row, (key, n, ref, keep) in zip(values, expected):
+        method = key.partition(":")[0]
+        monomial = key.endswith(":monomial")
+        err = float(np.max(np.abs(row - ref)[keep]))
+        if monomial and n >= 256:
+            assert err > 2e-5, (key, n, err)  # float32 cancellation, as on the GPU
+        elif not monomial:
+            assert err <= (1e-6 if method != "exact" else 2e-6), (key, n, err)
+
+
+# ------------------------------------------------------------ operation counts and CLI
+def test_operation_counts_are_annotated_for_every_function():
+    for key, sl in SHADER_LOBES.items():
+        method, options = _method_form(key)
+        counts = operation_counts(method, **options)
+        assert set(counts) == {"add", "mul", "fma", "div", "rcp", "transcendental", "compare", "select"}
+    assert operation_counts("exact")["transcendental"] == 2
+    assert operation_counts("combined")["transcendental"] == 0
+
+
+def test_uniforms_are_the_float64_closed_forms():
+    from cubicbrdf import cubic_stable_coefficients, tail_stable_coefficients
+
+    u = shader_uniforms("combined", 25.0)
+    assert u == {**{k: float(v) for k, v in cubic_stable_coefficients(25.0)._asdict().items()},
+                 **{k: float(v) for k, v in tail_stable_coefficients(25.0)._asdict().items()}}
+    assert list(u) == list(shader_lobe("combined").fields)
+    with pytest.raises(ValueError, match="^n must be"):
+        shader_uniforms("combined", 0.5)
+
+
+@pytest.mark.parametrize("fmt", EXPORT_FORMATS)
+def test_cli_export_to_file(tmp_path, fmt, capsys):
+    out = tmp_path / f"lib.{fmt}"
+    assert main(["export", "--model", "all", "--format", fmt, "-o", str(out)]) == 0
+    assert out.stat().st_size > 1000
+    assert not list(tmp_path.glob("*.part"))
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["export", "--format", "c", "--shader"], "--shader is only for glsl"),
+        (["export", "--format", "glsl", "--shader", "--model", "all"], "--shader needs one model"),
+        (["export", "--format", "glsl", "--model", "phong"], "unknown method 'phong'"),
+        (["export", "--format", "wgsl"], "invalid choice: 'wgsl'"),
+        (["export", "--format", "brdf-explorer", "--table"], "takes no table"),
+    ],
+)
+def test_cli_export_errors(tmp_path, capsys, argv, message):
+    out = tmp_path / "x.out"
+    assert main([*argv, "-o", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_cli_export_stdout(capsys):
+    assert main(["export", "--format", "glsl-es", "--model", "schlick"]) == 0
+    text = capsys.readouterr().out
+    assert "precision highp float;" in text and "cubicbrdf_schlick" in text
+
+
+def test_split_point_in_table_matches():
+    # the table's inv_s is 1/s for every integer n, s = 1 - q
+    src = table_source("glsl", ("CubicbrdfCubic",), n_max=3)
+    values = re.search(r"CUBICBRDF_TABLE_INV_S\[3\] = float\[3\]\(([^)]*)\)", src).group(1).split(", ")
+    assert [float(v) for v in values] == [float(np.float32(1 / (1 - split_point(n)))) for n in (1, 2, 3)]
