@@ -14,7 +14,9 @@ method                    lobe :math:`f(x)`, x the cosine, n the exponent
 ========================  =====================================================
 
 :data:`LOBE_METHODS` maps each name to a :class:`LobeModel`;
-:func:`lobe` and :func:`lobe_derivative` dispatch through it.
+:func:`lobe` and :func:`lobe_derivative` dispatch through it, to the numpy
+evaluators here or (``backend=``) to the compiled kernels of
+:mod:`cubicbrdf.kernels`, which are imported only when first used.
 """
 
 from __future__ import annotations
@@ -24,7 +26,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from .._checks import check_choice, check_options, finish, prepare
+import numpy as np
+
+from .. import kernels as _kernels  # light: imports numba only when a kernel is loaded
+from .._checks import _real_array, as_cosine, as_exponent, check_choice, check_options, finish, prepare
 from . import combined, cubic, exact, lagarde2012, power_k, schlick1994, tail
 from ._forms import check_form
 from .combined import combined_lobe, combined_lobe_derivative
@@ -76,6 +81,9 @@ class LobeModel:
         Where the model comes from.
     exact_at_one : bool
         Whether n = 1 gives exactly x.
+    kernel : str or None
+        Module of :mod:`cubicbrdf.kernels` with the compiled value kernel
+        (its ``_value(x, n, **options)`` takes x unclamped); None if none.
     """
 
     name: str
@@ -86,6 +94,7 @@ class LobeModel:
     options: Mapping[str, Any] = field(default_factory=dict)
     fixed: Mapping[str, Any] = field(default_factory=dict)
     exact_at_one: bool = True
+    kernel: str | None = None
 
     def resolve_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
         """Check ``options`` against this model's and return the full set to pass on."""
@@ -106,29 +115,29 @@ def _power_k_preset(k: float) -> LobeModel:
     return LobeModel(
         f"power_k{int(k)}", power_k._value, power_k._derivative, f"power-k (k={int(k)})",
         "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023", fixed={"k": float(k)},
-        exact_at_one=False,
+        exact_at_one=False, kernel="power_k",
     )
 
 
 LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
     "exact": LobeModel("exact", exact._value, exact._derivative, "exact x^n",
-                       "Phong 1975 / Blinn 1977"),
+                       "Phong 1975 / Blinn 1977", kernel="exact"),
     "schlick": LobeModel("schlick", schlick1994._value, schlick1994._derivative, "Schlick 1994",
-                         "Schlick, Graphics Gems IV, 1994"),
+                         "Schlick, Graphics Gems IV, 1994", kernel="schlick1994"),
     "power_k": LobeModel("power_k", power_k._value, power_k._derivative, "power-k",
                          "cos^k of a scaled angle", options={"k": power_k.DEFAULT_K},
-                         exact_at_one=False),
+                         exact_at_one=False, kernel="power_k"),
     "power_k2": _power_k_preset(2),
     "power_k4": _power_k_preset(4),
     "power_k8": _power_k_preset(8),
     "sg": LobeModel("sg", lagarde2012._value, lagarde2012._derivative, "spherical Gaussian",
-                    "Lagarde 2012", exact_at_one=False),
+                    "Lagarde 2012", exact_at_one=False, kernel="lagarde2012"),
     "cubic": LobeModel("cubic", cubic._value, cubic._derivative, "cubic (paper)", _PAPER,
-                       options=_FORM),
+                       options=_FORM, kernel="cubic"),
     "tail": LobeModel("tail", tail._value, tail._derivative, "rational tail (paper)", _PAPER,
-                      options=_FORM),
+                      options=_FORM, kernel="tail"),
     "combined": LobeModel("combined", combined._value, combined._derivative,
-                          "combined gg (paper)", _PAPER, options=_FORM),
+                          "combined gg (paper)", _PAPER, options=_FORM, kernel="combined"),
 })
 
 
@@ -137,7 +146,38 @@ def get_model(method: Any) -> LobeModel:
     return LOBE_METHODS[check_choice(method, LOBE_METHODS)]
 
 
-def lobe(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
+def _backend(backend: Any) -> str:
+    return check_choice(backend, _kernels.BACKENDS, what="backend")
+
+
+def _uses_kernel(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -> bool:
+    """Whether to run ``model`` on the compiled kernels (errors for an impossible "numba")."""
+    if backend == "numba":
+        if model.kernel is None:
+            raise ValueError(f"method {model.name!r} has no compiled kernel; use backend='numpy'")
+        if x.dtype not in _kernels.DTYPES:
+            raise TypeError(
+                f"backend 'numba' evaluates float32 and float64, got x of dtype {x.dtype}; "
+                "use backend='numpy' or convert x"
+            )
+        if not _kernels.available():
+            raise ImportError("backend 'numba' needs the numba package, which is not installed")
+        return True
+    if (
+        model.kernel is None
+        or x.dtype not in _kernels.DTYPES
+        or max(x.size, n.size) < _kernels.AUTO_MIN_SIZE
+        or not _kernels.available()
+    ):
+        return False
+    try:
+        _kernels.load(model.kernel)
+    except ImportError:  # numba present but broken: "auto" quietly stays on numpy
+        return False
+    return True
+
+
+def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **options: Any) -> Any:
     r"""Evaluate a specular lobe :math:`f(x; n)` by method name.
 
     Parameters
@@ -148,6 +188,14 @@ def lobe(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
         Specular exponent, finite and >= 1; broadcasts against ``x``.
     method : str, default "combined"
         One of :data:`LOBE_METHODS` (the paper's combined function by default).
+    backend : {"auto", "numpy", "numba"}, default "auto"
+        ``"numpy"``: the numpy evaluators of :mod:`cubicbrdf.lobes`.
+        ``"numba"``: the fused compiled kernels of :mod:`cubicbrdf.kernels`
+        (float32 and float64 only; ImportError without numba). ``"auto"``:
+        the kernels when numba is installed, the dtype is float32/float64 and
+        the output has at least :data:`cubicbrdf.kernels.AUTO_MIN_SIZE`
+        values, numpy otherwise. Both agree to float32 rounding (the
+        rational lobes bit for bit). Unknown names raise ValueError.
     **options
         Model options: ``k`` for ``power_k``, ``form`` ("stable" or
         "monomial") for ``cubic``, ``tail`` and ``combined``. Any other
@@ -171,17 +219,34 @@ def lobe(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
     dtype('float32')
     >>> round(float(lobe(0.99, 25, method="power_k", k=8)), 4)
     0.7764
+    >>> float(lobe(0.99, 25, method="tail", backend="numpy"))
+    0.5882352941176471
     """
     model = get_model(method)
     resolved = model.resolve_options(options)
-    xa, na, scalar = prepare(x, n)
+    backend = _backend(backend)
+    if backend == "numpy":
+        xa, na, scalar = prepare(x, n)
+    else:
+        # Validated but not clamped yet: the kernels clamp in their own pass.
+        xa = _real_array(x, "x")
+        xa = xa.astype(np.result_type(xa, 1.0), copy=False)
+        na = as_exponent(n)
+        scalar = xa.ndim == 0 and na.ndim == 0
+        if _uses_kernel(model, backend, xa, na):
+            return finish(_kernels.load(model.kernel)._value(xa, na, **resolved), scalar)
+        xa = as_cosine(xa)
     return finish(model.value(xa, na, **resolved), scalar)
 
 
-def lobe_derivative(x: Any, n: Any, method: str = "combined", **options: Any) -> Any:
+def lobe_derivative(
+    x: Any, n: Any, method: str = "combined", backend: str = "auto", **options: Any
+) -> Any:
     r"""Evaluate the derivative :math:`df/dx` of a lobe by method name.
 
-    Same arguments and rules as :func:`lobe`.
+    Same arguments and rules as :func:`lobe`, except that derivatives have
+    no compiled kernels: ``backend`` "auto" and "numpy" both use numpy, and
+    "numba" raises ValueError.
 
     Examples
     --------
@@ -190,5 +255,10 @@ def lobe_derivative(x: Any, n: Any, method: str = "combined", **options: Any) ->
     """
     model = get_model(method)
     resolved = model.resolve_options(options)
+    if _backend(backend) == "numba":
+        raise ValueError(
+            "backend 'numba' has no derivative kernels (derivatives run on numpy); "
+            "valid backends for lobe_derivative: 'auto', 'numpy'"
+        )
     xa, na, scalar = prepare(x, n)
     return finish(model.derivative(xa, na, **resolved), scalar)
