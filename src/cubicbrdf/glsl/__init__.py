@@ -42,6 +42,7 @@ __all__ = [
     "operation_counts",
     "shader_lobe",
     "shader_uniforms",
+    "struct_piece",
 ]
 
 OPERATION_KINDS = ("add", "mul", "fma", "div", "rcp", "transcendental", "compare", "select")
@@ -50,6 +51,9 @@ OPERATION_KINDS = ("add", "mul", "fma", "div", "rcp", "transcendental", "compare
 @dataclass(frozen=True)
 class ShaderLobe:
     """How one lobe method (and form) appears in shader code.
+
+    ``load`` is the per-fragment register load of its struct (see
+    :func:`library_source`).
 
     Attributes
     ----------
@@ -71,6 +75,16 @@ class ShaderLobe:
     struct: str
     fields: tuple[str, ...]
     uniforms: Callable[..., dict[str, float]]
+
+    @property
+    def load(self) -> str:
+        """Name of the struct's register-load function, ``cubicbrdf_load_<piece>``."""
+        return f"cubicbrdf_load_{struct_piece(self.struct)}"
+
+
+def struct_piece(struct: str) -> str:
+    """``CubicbrdfPowerK`` -> ``power_k``: the lower-case name used in generated function names."""
+    return re.sub(r"(?<!^)(?=[A-Z])", "_", struct.removeprefix("Cubicbrdf")).lower()
 
 
 def _f(v: Any) -> float:
@@ -164,16 +178,38 @@ def glsl_source(file: str) -> str:
 
 
 
+_STRUCT = re.compile(r"^struct (\w+) \{(.*?)^\};", re.M | re.S)
+
+
+def _load_function(struct: str, body: str) -> str:
+    fields = re.findall(r"^\s*float (\w+);", body, re.M)
+    piece = struct_piece(struct)
+    lines = "\n".join(f"    c.{f} = max(u.{f}, -3.4028235e38);" for f in fields)
+    return f"{struct} cubicbrdf_load_{piece}({struct} u) {{\n    {struct} c;\n{lines}\n    return c;\n}}\n"
+
+
 def library_source(keys: Iterable[str]) -> str:
     """GLSL (330 core / 300 es compatible) defining the lobes ``keys`` (:data:`SHADER_LOBES` keys).
 
     Each file appears once, in a stable order, without a ``#version`` line
     (paste the library after the shader's own). No line starts with ``#``,
     so BRDF Explorer's parser keeps all of it.
+
+    Every struct ``CubicbrdfX`` also gets ``CubicbrdfX cubicbrdf_load_x(CubicbrdfX u)``:
+    call it once per fragment, before a loop over lights, on the uniform
+    struct. It returns the same values (``max(v, -FLT_MAX)`` is v for every
+    finite v), but as per-fragment registers: llvmpipe otherwise re-fetches
+    each uniform field in every iteration, which made the five-field
+    combined lobe cost 1.6x pow instead of 0.36x (docs/performance.md).
     """
     order = [lobe.file for lobe in _LOBES]
     files = sorted({SHADER_LOBES[k].file for k in keys}, key=order.index)
-    return "\n".join(glsl_source(f) for f in files)
+    parts = []
+    for file in files:
+        src = glsl_source(file)
+        loads = "\n".join(_load_function(m.group(1), m.group(2)) for m in _STRUCT.finditer(src))
+        parts.append(f"{src}\n{loads}")
+    return "\n".join(parts)
 
 
 _OPS = re.compile(r"^// ops: (?P<ops>[^(\n]*).*\nfloat (?P<fn>\w+)\(", re.M)

@@ -21,7 +21,6 @@ shader using the library: an example and a test vehicle.
 from __future__ import annotations
 
 import json
-import re
 from importlib import resources
 from string import Template
 import numpy as np
@@ -29,7 +28,7 @@ import numpy as np
 from .._checks import check_choice, normalise_name
 from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
 from ..lobes import get_model
-from . import SHADER_LOBES, library_source, shader_lobe
+from . import SHADER_LOBES, library_source, shader_lobe, struct_piece
 from .translate import to_dialect
 
 __all__ = ["EXPORT_FORMATS", "TABLE_N_MAX", "export_source", "table_source"]
@@ -75,7 +74,7 @@ def table_source(dialect: str, structs: tuple[str, ...] = tuple(_TABLE_FIELDS), 
             values = values if dialect == "hlsl" else to_dialect(values, "c")
             lines.append(f"static const float {name}[{n_max}] = {{{values}}};")
     for struct in structs:
-        piece = re.sub(r"(?<!^)(?=[A-Z])", "_", struct.removeprefix("Cubicbrdf")).lower()
+        piece = struct_piece(struct)
         body = "\n".join(f"    c.{f} = CUBICBRDF_TABLE_{f.upper()}[i];" for f in _TABLE_FIELDS[struct])
         lines.append(
             f"\n{struct} cubicbrdf_{piece}_table(int n) {{\n"
