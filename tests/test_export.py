@@ -122,6 +122,14 @@ def evaluator(gl_context):
         yield ev
 
 
+@pytest.fixture(autouse=True)
+def _no_gl_errors(request):
+    """Device tests here go through the ``gl`` fixture's error checks."""
+    if "evaluator" in request.fixturenames:
+        request.getfixturevalue("gl")
+    yield
+
+
 def _grid():
     x = np.linspace(0, 1, 20001, dtype=np.float32)
     return np.unique(np.concatenate([x, (1 - np.geomspace(1e-7, 1e-2, 300)).astype(np.float32)]))
@@ -233,8 +241,8 @@ def test_brdf_file_compiles_in_a_410_template(tool, tmp_path, model, stage):
 
 
 @pytest.mark.parametrize("model", ["combined", "all"])
-def test_brdf_file_matches_numpy_on_the_device(gl_context, evaluator, model):
-    if gl_context.version_code < 410:
+def test_brdf_file_matches_numpy_on_the_device(gl, evaluator, model):
+    if gl.version_code < 410:
         pytest.skip("needs OpenGL 4.1 for BRDF Explorer's #version 410 core")
     prog = evaluator.program(_brdf_wrapper(brdf_file(model), "frag", directions=True))
     theta = np.linspace(0, 1.55, 3001)

@@ -106,6 +106,9 @@ class GLLobeEvaluator:
             vao.render(vertices=3)
             raw = np.frombuffer(fbo.read(components=out_components, dtype="f4"), np.float32)
         finally:
+            # unbind before deleting: moderngl would otherwise re-bind the deleted
+            # framebuffer on the next framebuffer call (GL_INVALID_OPERATION)
+            self.ctx.detect_framebuffer(0).use()
             vao.release()
             fbo.release()
             dst.release()

@@ -1,0 +1,498 @@
+"""The ``render`` subcommand: scenes shaded with any lobe model, compared against ``exact``.
+
+``cubicbrdf render`` with no arguments is the main job: the default scene
+with ``exact``, ``combined`` and ``schlick`` as a labelled grid with
+difference heat maps, written to ``./cubicbrdf-render.png``, and the metrics
+printed. Every output is written to a temporary name and renamed, so a
+failure leaves nothing partial behind; all input is checked before anything
+is rendered.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._common import UsageError, number
+
+DEFAULT_OUTPUT = "cubicbrdf-render.png"
+DEFAULT_MODELS = ("exact", "combined", "schlick")
+DEFAULT_SIZE = (640, 360)
+IMAGE_SUFFIXES = (".png",)
+ANIMATION_SUFFIXES = (".gif", ".mp4")
+FLOAT_SUFFIXES = (".npy", ".exr")
+MAX_FRAMES = 3600
+
+
+def _err(message: str) -> None:
+    print(f"cubicbrdf render: {message}", file=sys.stderr)
+
+
+# -- argument checks (all before rendering) ----------------------------------------------------------
+
+
+def _parse_size(text: str) -> tuple[int, int]:
+    from ..render.scene import MAX_SIZE
+
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text or "")
+    if not m:
+        raise UsageError(f"cubicbrdf render: --size must be WxH (e.g. 640x360), got {text!r}")
+    w, h = int(m[1]), int(m[2])
+    if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
+        raise UsageError(f"cubicbrdf render: --size {text!r}: width and height must be within 1..{MAX_SIZE}")
+    return w, h
+
+
+def _parse_models(text: str | None) -> list[tuple[str, dict[str, Any]]] | None:
+    """``"exact,combined:monomial"`` -> [("exact", {}), ("combined", {"form": "monomial"})]."""
+    from ..lobes import get_model
+
+    if text is None:
+        return None
+    specs = []
+    for item in text.split(","):
+        name, _, form = item.strip().partition(":")
+        if not name:
+            raise UsageError(f"cubicbrdf render: --models has an empty name in {text!r}")
+        try:
+            model = get_model(name)
+            options = {"form": form} if form else {}
+            model.resolve_options(options)
+        except (ValueError, TypeError) as exc:
+            raise UsageError(f"cubicbrdf render: --models {item.strip()!r}: {exc}") from None
+        spec = (model.name, options)
+        if spec not in specs:
+            specs.append(spec)
+    return specs
+
+
+def _exr_writable() -> bool:
+    """Whether imageio has a backend here that writes OpenEXR."""
+    import warnings
+
+    try:
+        import imageio.v3 as iio
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            iio.imwrite("<bytes>", np.zeros((2, 2, 3), np.float32), extension=".exr")
+        return True
+    except Exception:  # imageio reports a missing plugin in several ways (OSError, KeyError, ...)
+        return False
+
+
+def _mp4_backend() -> str | None:
+    for module, name in (("imageio_ffmpeg", "ffmpeg"), ("av", "pyav")):
+        try:
+            __import__(module)
+            return name
+        except ImportError:
+            continue
+    return None
+
+
+def _check_output(path: Path, what: str) -> None:
+    if path.exists() and path.is_dir():
+        raise UsageError(f"cubicbrdf render: {what} {str(path)!r} is a directory")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"cubicbrdf render: {what} {str(path)!r}: folder {str(parent)!r} does not exist")
+
+
+# -- atomic writers ----------------------------------------------------------------------------------------
+
+
+def _part(path: Path) -> Path:
+    """The temporary name of ``path`` while it is written (keeps the extension for encoders)."""
+    return path.with_name(f".{path.stem}.part{path.suffix}")
+
+
+def _write_atomic(path: Path, write) -> Path:
+    tmp = _part(path)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def _save_png(path: Path, image: np.ndarray) -> Path:
+    from PIL import Image
+
+    return _write_atomic(path, lambda tmp: Image.fromarray(image).save(tmp, format="PNG"))
+
+
+def _save_float(path: Path, linear: np.ndarray) -> Path:
+    data = np.ascontiguousarray(linear, dtype=np.float32)
+    if path.suffix.lower() == ".npy":
+        def write(tmp: Path) -> None:
+            with open(tmp, "wb") as fh:
+                np.save(fh, data)
+    else:
+        def write(tmp: Path) -> None:
+            import imageio.v3 as iio
+
+            iio.imwrite(tmp, data, extension=".exr")
+    return _write_atomic(path, write)
+
+
+def _save_animation(path: Path, frames: list[np.ndarray], fps: float) -> Path:
+    def write(tmp: Path) -> None:
+        if path.suffix.lower() == ".gif":
+            import imageio.v3 as iio
+
+            iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+            return
+        # H.264 wants even sizes
+        stack = np.stack(frames)
+        h, w = stack.shape[1:3]
+        stack = np.pad(stack, ((0, 0), (0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+        if _mp4_backend() == "ffmpeg":
+            import imageio.v2 as iio2
+
+            iio2.mimwrite(tmp, list(stack), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=1)
+        else:
+            import imageio.v3 as iio
+
+            iio.imwrite(tmp, stack, plugin="pyav", codec="libx264", fps=fps)
+
+    return _write_atomic(path, write)
+
+
+def _save_json(path: Path, doc: dict) -> Path:
+    return _write_atomic(path, lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
+
+
+# -- rendering --------------------------------------------------------------------------------------------
+
+
+class _Backend:
+    """One way to draw: the GL renderer or the CPU ray-caster, same interface."""
+
+    def __init__(self, kind: str, samples: int) -> None:
+        self.kind = kind
+        self.renderer = None
+        if kind == "gl":
+            from ..render.gl import Renderer
+
+            self.renderer = Renderer(samples=samples)
+            self.samples = self.renderer.samples
+            dev = self.renderer.device
+            self.device = f"{dev['renderer']} ({dev['version']})"
+        else:
+            self.samples = 1
+            self.device = "numpy ray-caster (CPU)"
+
+    def render(self, scene, width: int, height: int) -> np.ndarray:
+        if self.renderer is not None:
+            return self.renderer.render(scene, width, height).linear
+        from ..render.cpu import render_cpu
+
+        return render_cpu(scene, width, height).linear
+
+    def close(self) -> None:
+        if self.renderer is not None:
+            self.renderer.release()
+            self.renderer = None
+
+
+def _open_backend(requested: str | None, scene, samples: int) -> _Backend:
+    from ..render.context import GLUnavailableError
+    from ..render.cpu import cpu_unsupported
+
+    if requested == "cpu":
+        unsupported = cpu_unsupported(scene)
+        if unsupported:
+            raise UsageError(f"cubicbrdf render: --backend cpu draws analytic spheres only; scene {scene.name!r} also has "
+                             f"{', '.join(map(repr, unsupported))} (use --backend gl, or --scene spheres)")
+        return _Backend("cpu", 1)
+    try:
+        return _Backend("gl", samples)
+    except GLUnavailableError as exc:
+        _err(f"no OpenGL: {exc}")
+        unsupported = cpu_unsupported(scene)
+        if unsupported:
+            raise _NoGL(f"the CPU renderer cannot stand in: it draws analytic spheres only, and scene {scene.name!r} "
+                        f"has {', '.join(map(repr, unsupported))}; install OpenGL as above (or try --scene spheres)") from None
+        _err("falling back to the CPU ray-caster (--backend cpu): same camera, lights, shading and tone map")
+        return _Backend("cpu", 1)
+
+
+class _NoGL(Exception):
+    """No GL and no CPU fallback for this scene (exit code 1)."""
+
+
+def _label(model: str | None, options: dict[str, Any]) -> str:
+    if model is None:
+        return "scene materials"
+    return model + (f":{options['form']}" if options.get("form", "stable") != "stable" else "")
+
+
+def _format_metric(value: float | None, fmt: str) -> str:
+    return "inf" if value is None else format(value, fmt)
+
+
+def _metrics_table(metrics: dict[str, dict[str, Any]]) -> str:
+    lines = [f"{'model':<20} {'max|d| linear':>13} {'mean|d| linear':>14} {'PSNR dB':>8} {'FLIP':>8}"]
+    for label, m in metrics.items():
+        lines.append(f"{label:<20} {m['max_abs_linear']:>13.3e} {m['mean_abs_linear']:>14.3e} "
+                     f"{_format_metric(m['psnr_db'], '.2f'):>8} {m['flip']:>8.5f}")
+    return "\n".join(lines)
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from ..render.compare import compose_grid, difference_map, image_metrics, nice_ceiling
+    from ..render.scene import check_size, load_scene
+    from ..render.tonemap import TONEMAPS, check_exposure, to_srgb8
+
+    main_job = args.scene is None and args.models is None
+    models = _parse_models(",".join(DEFAULT_MODELS) if main_job else args.models)
+    width, height = _parse_size(args.size)
+    frames = args.frames
+    if frames is not None and not (1 <= frames <= MAX_FRAMES):
+        raise UsageError(f"cubicbrdf render: --frames must be within 1..{MAX_FRAMES}, got {frames}")
+    if args.samples < 1 or args.samples > 64:
+        raise UsageError(f"cubicbrdf render: --samples must be within 1..64, got {args.samples}")
+    if args.fps <= 0 or not np.isfinite(args.fps):
+        raise UsageError(f"cubicbrdf render: --fps must be > 0, got {args.fps}")
+    if args.benchmark is not None and args.benchmark < 2:
+        raise UsageError(f"cubicbrdf render: --benchmark must be >= 2 frames, got {args.benchmark}")
+    if args.n is not None and not (np.isfinite(args.n) and args.n >= 1):
+        raise UsageError(f"cubicbrdf render: --n must be a finite number >= 1, got {args.n}")
+    if args.exposure is not None:
+        try:
+            check_exposure(args.exposure)
+        except ValueError as exc:
+            raise UsageError(f"cubicbrdf render: --exposure: {exc}") from None
+
+    output = Path(args.output if args.output is not None else
+                  (DEFAULT_OUTPUT if frames is None else Path(DEFAULT_OUTPUT).with_suffix(".gif")))
+    suffix = output.suffix.lower()
+    if frames is None and suffix not in IMAGE_SUFFIXES:
+        raise UsageError(f"cubicbrdf render: -o {str(output)!r} must end in .png (or .gif/.mp4 with --frames)")
+    if frames is not None:
+        if suffix not in ANIMATION_SUFFIXES:
+            raise UsageError(f"cubicbrdf render: with --frames, -o {str(output)!r} must end in .gif or .mp4")
+        if suffix == ".mp4" and _mp4_backend() is None:
+            raise UsageError("cubicbrdf render: MP4 needs imageio's ffmpeg plugin (pip install imageio-ffmpeg) or "
+                             "PyAV (pip install av), and neither is installed; write a .gif instead")
+        if args.float_out or args.metrics:
+            raise UsageError("cubicbrdf render: --float-out and --metrics describe one image; they do not go with --frames")
+    _check_output(output, "-o")
+    float_out = Path(args.float_out) if args.float_out else None
+    if float_out is not None:
+        if float_out.suffix.lower() not in FLOAT_SUFFIXES:
+            raise UsageError(f"cubicbrdf render: --float-out {str(float_out)!r} must end in .npy or .exr")
+        if float_out.suffix.lower() == ".exr" and not _exr_writable():
+            raise UsageError("cubicbrdf render: --float-out .exr: imageio has no OpenEXR writer here (it needs its "
+                             "freeimage or opencv plugin); write FILE.npy instead (float32, H x W x 3, linear RGB)")
+        _check_output(float_out, "--float-out")
+    metrics_path = Path(args.metrics) if args.metrics else None
+    if metrics_path is not None:
+        if metrics_path.suffix.lower() != ".json":
+            raise UsageError(f"cubicbrdf render: --metrics {str(metrics_path)!r} must end in .json")
+        _check_output(metrics_path, "--metrics")
+
+    # what to render: the listed models (or the scene's own materials), plus exact when compared
+    shown: list[tuple[str | None, dict[str, Any]]] = models if models is not None else [(None, {})]
+    grid = len(shown) > 1
+    want_metrics = grid or metrics_path is not None or main_job
+    renders = list(shown)
+    if want_metrics:  # exact is the reference: rendered even when not listed, and first
+        if ("exact", {}) in renders:
+            renders.remove(("exact", {}))
+        renders.insert(0, ("exact", {}))
+    panels = renders if grid else shown
+    compare_to_exact = [spec for spec in shown if spec != ("exact", {})]
+
+    scene = load_scene(args.scene if args.scene is not None else "default")
+    tonemap = args.tonemap if args.tonemap is not None else scene.tonemap
+    exposure = args.exposure if args.exposure is not None else scene.exposure
+    if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices
+        raise UsageError(f"cubicbrdf render: unknown --tonemap {tonemap!r}")
+    # refuse sizes that do not fit before anything is allocated
+    cols = len(panels)
+    grid_bytes = (2 * cols * width * (height + 40) * 3) if grid else width * height * 3
+    try:
+        check_size(width, height, samples=args.samples, backend=args.backend or "gl", images=len(renders),
+                   extra_bytes=grid_bytes * (frames or 1))
+    except ValueError as exc:
+        raise UsageError(f"cubicbrdf render: --size {args.size}: {exc}") from None
+
+    backend = _open_backend(args.backend, scene, args.samples)
+    written: list[Path] = []
+    try:
+        def scene_for(spec: tuple[str | None, dict[str, Any]], camera=None):
+            model, options = spec
+            s = scene.with_overrides(model, args.n, **options) if model is not None else scene.with_overrides(None, args.n)
+            return s if camera is None else s.with_camera(camera)
+
+        def frame(camera=None) -> tuple[np.ndarray, dict, dict, dict]:
+            linear, times = {}, {}
+            for spec in renders:
+                t0 = time.perf_counter()
+                linear[_label(*spec)] = backend.render(scene_for(spec, camera), width, height)
+                times[_label(*spec)] = (time.perf_counter() - t0) * 1e3
+            images8 = {label: to_srgb8(img, tonemap, exposure) for label, img in linear.items()}
+            if not grid:
+                return images8[_label(*shown[0])], linear, images8, times
+            diffs = {_label(*spec): difference_map(linear["exact"], linear[_label(*spec)]) for spec in compare_to_exact}
+            return (linear, images8, diffs), linear, images8, times
+
+        def compose(parts, vmax) -> np.ndarray:
+            _, images8, diffs = parts
+            panel_list = [("exact (reference)" if _label(*s) == "exact" else _label(*s), images8[_label(*s)]) for s in panels]
+            diff_list = [None if _label(*s) == "exact" else (f"|{_label(*s)} - exact|", diffs[_label(*s)]) for s in panels]
+            n_text = f"n = {args.n:g} everywhere" if args.n is not None else "n from the scene"
+            title = f"scene {scene.name!r}, {n_text}, {width}x{height}, {backend.kind} ({backend.device.split(' (')[0]})"
+            return compose_grid(panel_list, diff_list, vmax, title=title)
+
+        if frames is None:
+            result, linear, images8, times = frame()
+            out_image = result
+            if grid:
+                vmax = nice_ceiling(max((float(d.max()) for d in result[2].values()), default=0.0))
+                out_image = compose(result, vmax)
+            metrics = {}
+            if want_metrics:
+                for spec in compare_to_exact:
+                    label = _label(*spec)
+                    metrics[label] = image_metrics(linear["exact"], linear[label], tonemap, exposure,
+                                                   images8["exact"], images8[label])
+            bench = None
+            if args.benchmark:
+                bench = _benchmark(backend, scene_for(shown[0]), width, height, args.benchmark)
+                bench["cold_ms"] = times[_label(*shown[0])]  # its first render above: compiles, uploads
+            written.append(_save_png(output, out_image))
+            if float_out is not None:
+                targets = [(float_out, _label(*shown[0]))] if len(shown) == 1 else [
+                    (float_out.with_name(f"{float_out.stem}-{_label(*s).replace(':', '-')}{float_out.suffix}"), _label(*s))
+                    for s in shown]
+                for path, label in targets:
+                    written.append(_save_float(path, linear[label]))
+            if metrics_path is not None:
+                doc = {
+                    "scene": scene.name, "size": [width, height], "backend": backend.kind, "device": backend.device,
+                    "samples": backend.samples, "tonemap": tonemap, "exposure": exposure, "n": args.n,
+                    "reference": "exact", "models": metrics, "render_ms": times,
+                    "notes": "max_abs_linear/mean_abs_linear: linear images; psnr_db (null = identical) and flip: 8-bit sRGB images",
+                }
+                if bench is not None:
+                    doc["benchmark"] = bench
+                written.append(_save_json(metrics_path, doc))
+        else:
+            from rich.console import Console
+            from rich.progress import Progress
+
+            images = []
+            vmax = None
+            with Progress(console=Console(stderr=True), transient=False) as progress:
+                task = progress.add_task(f"turntable, {frames} frames", total=frames)
+                for k in range(frames):
+                    camera = scene.camera.orbit(360.0 * k / frames)
+                    result, _, _, times = frame(camera)
+                    if grid:
+                        if vmax is None:  # one scale for the whole animation, from its first frame
+                            vmax = nice_ceiling(max((float(d.max()) for d in result[2].values()), default=0.0))
+                        result = compose(result, vmax)
+                    images.append(result)
+                    progress.advance(task)
+            written.append(_save_animation(output, images, args.fps))
+            metrics = {}
+    except BaseException:
+        for path in written:  # all or nothing
+            path.unlink(missing_ok=True)
+        raise
+    finally:
+        backend.close()
+
+    for path in written:
+        print(f"wrote {path.resolve()}")
+    timing = ", ".join(f"{label} {ms:.0f} ms" for label, ms in times.items())
+    sampling = f"{backend.samples}x MSAA" if backend.kind == "gl" else "1 ray a pixel"
+    note = " (last frame)" if frames else (" (the first render compiles shaders)" if backend.kind == "gl" else "")
+    print(f"{backend.kind} backend, {backend.device}, {sampling}, {width}x{height}: {timing}{note}")
+    if frames is None and args.benchmark:
+        print(f"benchmark ({_label(*shown[0])}, {args.benchmark} more frames): cold first frame {bench['cold_ms']:.1f} ms, "
+              f"then median {bench['median_ms']:.1f} ms, min {bench['min_ms']:.1f} ms a frame including read-back")
+    if metrics:
+        print(f"against exact (tone map {tonemap}, exposure {exposure:g}):")
+        print(_metrics_table(metrics))
+    return 0
+
+
+def _benchmark(backend: _Backend, scene, width: int, height: int, frames: int) -> dict[str, float]:
+    if backend.renderer is not None:
+        from ..render.gl import time_frames
+
+        return time_frames(backend.renderer, scene, width, height, frames)
+    times = []
+    for _ in range(frames):
+        t0 = time.perf_counter()
+        backend.render(scene, width, height)
+        times.append((time.perf_counter() - t0) * 1e3)
+    rest = np.asarray(times[1:])
+    return {"first_ms": times[0], "median_ms": float(np.median(rest)), "min_ms": float(rest.min()),
+            "mean_ms": float(rest.mean()), "frames": frames}
+
+
+def _run(args: argparse.Namespace) -> int:
+    from ..render.context import GLUnavailableError
+    from ..render.meshes import MeshFileError
+
+    try:
+        return _cmd_render(args)
+    except _NoGL as exc:
+        _err(str(exc))
+        return 1
+    except GLUnavailableError as exc:  # pragma: no cover - _open_backend handles it
+        _err(f"no OpenGL: {exc}")
+        return 1
+    except (FileNotFoundError, MeshFileError) as exc:
+        _err(f"error: {exc}")
+        return 2
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``render`` subcommand."""
+    from ..lobes import LOBE_METHODS
+    from ..render.tonemap import TONEMAPS
+
+    p = sub.add_parser(
+        "render",
+        help="render a scene with lobe models and compare them against exact (the main job)",
+        description="Render a 3-D scene with any lobe model. With no arguments: the default scene with "
+                    f"{', '.join(DEFAULT_MODELS)} to ./{DEFAULT_OUTPUT}, and the metrics against exact.",
+    )
+    p.add_argument("--scene", default=None, metavar="NAME|FILE",
+                   help="built-in scene (default, spheres) or a .toml/.json scene file (default: default)")
+    p.add_argument("--models", default=None, metavar="M1,M2,...",
+                   help=f"lobe models for every object, e.g. exact,combined,combined:monomial ({', '.join(LOBE_METHODS)}); "
+                        "several give a grid with difference maps against exact")
+    p.add_argument("--n", type=number, default=None, help="specular exponent for every object (default: the scene's)")
+    p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
+                   help=f"size of one panel in pixels (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]})")
+    p.add_argument("-o", "--output", default=None, metavar="OUT.png",
+                   help=f"PNG (8-bit sRGB), or .gif/.mp4 with --frames (default ./{DEFAULT_OUTPUT})")
+    p.add_argument("--float-out", default=None, metavar="FILE.npy|FILE.exr",
+                   help="linear float32 image (one file per model, FILE-MODEL.npy, when several)")
+    p.add_argument("--metrics", default=None, metavar="FILE.json", help="write the metrics against exact as JSON")
+    p.add_argument("--backend", choices=("gl", "cpu"), default=None,
+                   help="gl (default; falls back to cpu without OpenGL where it can) or cpu (analytic spheres only)")
+    p.add_argument("--frames", type=int, default=None, metavar="K", help="turntable animation of K frames (GIF or MP4 by -o)")
+    p.add_argument("--fps", type=number, default=25.0, help="frames a second of the animation (default 25)")
+    p.add_argument("--samples", type=int, default=4, help="MSAA samples a pixel on the gl backend (default 4)")
+    p.add_argument("--tonemap", choices=TONEMAPS, default=None, help="tone curve (default: the scene's, aces)")
+    p.add_argument("--exposure", type=number, default=None, help="exposure in stops (default: the scene's, 0)")
+    p.add_argument("--benchmark", type=int, default=None, metavar="R",
+                   help="also time R frames of the first model (first frame apart) and report ms a frame")
+    p.set_defaults(func=_run)

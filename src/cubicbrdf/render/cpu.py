@@ -1,0 +1,138 @@
+r"""The CPU reference renderer: a numpy ray-caster for scenes of analytic spheres.
+
+It sees through the same :class:`~cubicbrdf.render.scene.Camera` (one ray
+through each pixel's centre), shades with :func:`cubicbrdf.shade` -- the
+library's illumination model, which evaluates the lobe through
+:func:`cubicbrdf.lobe` -- once per light, and leaves tone mapping to
+:mod:`cubicbrdf.render.tonemap`, so its images can be held against the GL
+renderer's pixel for pixel. Intersection of the ray :math:`e + t d` with a
+sphere of centre :math:`c` and radius :math:`r`:
+
+.. math::
+
+    t = -b - \sqrt{b^2 - (|e - c|^2 - r^2)}, \qquad b = (e - c) \cdot d,
+
+the nearest positive root over all spheres; :math:`N = (e + t d - c) / r`,
+:math:`V = -d`. One sample a pixel (no anti-aliasing); everything in float64.
+The camera must be outside every sphere.
+
+Public objects: :class:`CpuRenderResult`, :func:`cpu_unsupported`,
+:func:`render_cpu`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..shading import shade
+from .scene import Scene, Sphere, check_size
+
+__all__ = ["CpuRenderResult", "cpu_unsupported", "render_cpu"]
+
+
+@dataclass(frozen=True)
+class CpuRenderResult:
+    r"""A frame from :func:`render_cpu`.
+
+    Attributes
+    ----------
+    linear : numpy.ndarray, (H, W, 3) float32
+        Linear RGB, row 0 at the top (as :class:`cubicbrdf.render.gl.RenderResult`).
+    alpha : numpy.ndarray, (H, W) float32
+        1 where the pixel's centre ray hits a sphere, else 0.
+    exact_specular : numpy.ndarray, (H, W) float64
+        The specular term with the exact lobe :math:`x^n`,
+        :math:`\max_{RGB} \sum_l k_s I_l C_s x_l^n`, whatever the scene's
+        models (it says where the highlights are).
+    object_index : numpy.ndarray, (H, W) int
+        Index into ``scene.objects`` of the sphere hit, -1 for none.
+    """
+
+    linear: np.ndarray
+    alpha: np.ndarray
+    exact_specular: np.ndarray
+    object_index: np.ndarray
+
+
+def cpu_unsupported(scene: Scene) -> list[str]:
+    """Names of the objects of ``scene`` the CPU renderer cannot draw (everything but analytic spheres).
+
+    Examples
+    --------
+    >>> from cubicbrdf.render.scene import builtin_scene
+    >>> cpu_unsupported(builtin_scene("spheres"))
+    []
+    >>> cpu_unsupported(builtin_scene("default"))[:2]
+    ['ground', 'teapot']
+    """
+    return [obj.name for obj in scene.objects if not isinstance(obj.shape, Sphere)]
+
+
+def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
+    """Ray-cast a scene of analytic spheres at ``width`` x ``height``.
+
+    Raises
+    ------
+    ValueError
+        When the scene holds anything but spheres (the message names the
+        objects), or the size is out of range (checked before allocating).
+
+    Examples
+    --------
+    >>> from cubicbrdf.render.scene import builtin_scene
+    >>> frame = render_cpu(builtin_scene("spheres"), 32, 24)
+    >>> frame.linear.shape, frame.linear.dtype, bool(frame.alpha.any())
+    ((24, 32, 3), dtype('float32'), True)
+    """
+    unsupported = cpu_unsupported(scene)
+    if unsupported:
+        raise ValueError(f"the CPU renderer draws analytic spheres only; scene {scene.name!r} also has "
+                         f"{', '.join(map(repr, unsupported))} (use the GL backend)")
+    width, height = check_size(width, height, samples=1, backend="cpu")
+    cam = scene.camera
+    eye = np.asarray(cam.eye)
+    d = cam.ray_directions(width, height)
+    t_hit = np.full((height, width), np.inf)
+    index = np.full((height, width), -1)
+    for i, obj in enumerate(scene.objects):
+        oc = eye - np.asarray(obj.shape.center)
+        b = d @ oc
+        disc = b * b - (oc @ oc - obj.shape.radius**2)
+        with np.errstate(invalid="ignore"):
+            t = -b - np.sqrt(disc)
+        hit = (disc >= 0) & (t > 0) & (t < t_hit)
+        t_hit[hit] = t[hit]
+        index[hit] = i
+
+    linear = np.empty((height, width, 3))
+    linear[:] = scene.background
+    spec = np.zeros((height, width))
+    for i, obj in enumerate(scene.objects):
+        mask = index == i
+        if not mask.any():
+            continue
+        m = obj.material
+        dirs = d[mask]
+        points = eye + t_hit[mask][:, None] * dirs
+        normals = (points - np.asarray(obj.shape.center)) / obj.shape.radius
+        to_viewer = -dirs
+        common = dict(cosine=m.cosine, k_d=m.k_d, k_s=m.k_s, diffuse_color=m.diffuse_color,
+                      specular_color=m.specular_color, **m.options)
+        if not scene.lights:  # ambient only: any light direction with zero intensity
+            colour = shade(normals, normals, to_viewer, m.n, m.model, k_a=m.k_a, ambient=scene.ambient, light=0.0, **common)
+        else:
+            colour = np.zeros((points.shape[0], 3))
+            exact = np.zeros((points.shape[0], 3))
+            for j, light in enumerate(scene.lights):
+                to_light = np.asarray(light.vector) - points if light.kind == "point" else np.asarray(light.vector)
+                to_light = np.broadcast_to(to_light, points.shape)
+                # the ambient term once, with the first light
+                colour += shade(normals, to_light, to_viewer, m.n, m.model, k_a=m.k_a if j == 0 else 0.0,
+                                ambient=scene.ambient, light=light.radiance, **common)
+                exact += shade(normals, to_light, to_viewer, m.n, "exact", cosine=m.cosine, k_a=0.0, k_d=0.0,
+                               k_s=m.k_s, light=light.radiance, specular_color=m.specular_color)
+            spec[mask] = exact.max(axis=1)
+        linear[mask] = colour
+    return CpuRenderResult(linear.astype(np.float32), (index >= 0).astype(np.float32), spec, index)

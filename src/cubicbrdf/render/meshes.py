@@ -1,0 +1,395 @@
+r"""Triangle meshes for the renderer: the Utah teapot, tori, sphere proxies, planes, mesh files.
+
+Every mesh is a :class:`Mesh` in world space (y up), with one unit normal per
+vertex and triangles wound counter-clockwise seen from the side the normals
+point to, so that ``gl_FrontFacing`` tells the outside from the inside.
+
+The teapot is tessellated here, in numpy, from Newell's 32 bicubic Bezier
+patches (``data/teapot.txt``): a point of a patch with control points
+:math:`P_{ij}` is
+
+.. math::
+
+    S(u, v) = \sum_{i=0}^{3} \sum_{j=0}^{3} B_i(u) B_j(v) P_{ij}, \qquad
+    B_i(t) = \binom{3}{i} t^i (1 - t)^{3 - i},
+
+and its normal is :math:`\partial_u S \times \partial_v S`, normalised.
+
+Public objects: :class:`Mesh`, :class:`MeshFileError`, :data:`MESH_SUFFIXES`,
+:func:`teapot_patches`, :func:`bezier_patch_mesh`, :func:`teapot_mesh`,
+:func:`torus_mesh`, :func:`sphere_proxy_mesh`, :func:`plane_mesh`,
+:func:`load_mesh_file`.
+
+References
+----------
+M. Newell, the Utah teapot, 1975; F. Crow, "The Origins of the Teapot",
+IEEE Computer Graphics and Applications 7(1):8-19, 1987.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._checks import check_positive_int
+
+__all__ = [
+    "MESH_SUFFIXES",
+    "Mesh",
+    "MeshFileError",
+    "bezier_patch_mesh",
+    "load_mesh_file",
+    "plane_mesh",
+    "sphere_proxy_mesh",
+    "teapot_mesh",
+    "teapot_patches",
+    "torus_mesh",
+]
+
+MESH_SUFFIXES = (".obj", ".ply", ".stl", ".gltf", ".glb", ".off")
+
+
+class MeshFileError(ValueError):
+    """A mesh file that cannot be used: unreadable, corrupt or without triangles."""
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A triangle mesh in world space.
+
+    Attributes
+    ----------
+    positions : numpy.ndarray, (V, 3) float32
+    normals : numpy.ndarray, (V, 3) float32, unit length
+    faces : numpy.ndarray, (F, 3) uint32, counter-clockwise about the normals
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    faces: np.ndarray
+
+    def __post_init__(self) -> None:
+        p = np.ascontiguousarray(self.positions, dtype=np.float32)
+        nrm = np.ascontiguousarray(self.normals, dtype=np.float32)
+        f = np.ascontiguousarray(self.faces, dtype=np.uint32)
+        if p.ndim != 2 or p.shape[1] != 3 or nrm.shape != p.shape:
+            raise ValueError(f"mesh positions and normals must both have shape (V, 3), got {p.shape} and {nrm.shape}")
+        if f.ndim != 2 or f.shape[1] != 3 or f.shape[0] == 0:
+            raise ValueError(f"mesh faces must have shape (F, 3) with F >= 1, got {f.shape}")
+        if f.max() >= p.shape[0]:
+            raise ValueError(f"mesh faces index vertex {int(f.max())} but there are only {p.shape[0]} vertices")
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(nrm))):
+            raise ValueError("mesh positions and normals must be finite")
+        for name, value in (("positions", p), ("normals", nrm), ("faces", f)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper corners of the axis-aligned bounding box."""
+        return self.positions.min(axis=0), self.positions.max(axis=0)
+
+    def transformed(self, matrix: np.ndarray) -> Mesh:
+        """This mesh under a 4x4 affine ``matrix`` (normals by the inverse transpose).
+
+        A mirroring matrix (negative determinant) reverses the winding, so
+        that front faces stay front faces.
+        """
+        m = np.asarray(matrix, dtype=np.float64)
+        lin = m[:3, :3]
+        pos = self.positions.astype(np.float64) @ lin.T + m[:3, 3]
+        nrm = self.normals.astype(np.float64) @ np.linalg.inv(lin)
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+        faces = self.faces if np.linalg.det(lin) > 0 else self.faces[:, ::-1]
+        return Mesh(pos, nrm, faces)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(length > 0, length, 1.0)
+
+
+def _grid_faces(rows: int, cols: int, offset: int = 0) -> np.ndarray:
+    """Two triangles per cell of a (rows+1) x (cols+1) vertex grid, row-major."""
+    i, j = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
+    a = offset + i * (cols + 1) + j
+    b, c, d = a + 1, a + cols + 1, a + cols + 2
+    return np.concatenate([np.stack([a, c, b], -1).reshape(-1, 3), np.stack([b, c, d], -1).reshape(-1, 3)])
+
+
+def _orient_and_clean(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray) -> Mesh:
+    """Drop zero-area triangles and wind every triangle counter-clockwise about its normals."""
+    p = positions[faces]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    area2 = np.linalg.norm(face_n, axis=1)
+    scale = np.max(np.ptp(positions, axis=0)) ** 2
+    keep = area2 > 1e-12 * scale
+    faces, face_n = faces[keep], face_n[keep]
+    flip = np.einsum("ij,ij->i", face_n, normals[faces].sum(axis=1)) < 0
+    faces = np.where(flip[:, None], faces[:, ::-1], faces)
+    return Mesh(positions, normals, faces)
+
+
+# -- the Utah teapot ---------------------------------------------------------------------------
+
+
+@cache
+def teapot_patches() -> np.ndarray:
+    """Control points of Newell's teapot, shape (32, 4, 4, 3), z up, read from ``data/teapot.txt``.
+
+    Examples
+    --------
+    >>> teapot_patches().shape
+    (32, 4, 4, 3)
+    >>> float(teapot_patches()[..., 2].max())  # the lid's knob
+    3.15
+    """
+    lines = [line.split("#", 1)[0].strip() for line in resources.files(__package__).joinpath("data/teapot.txt").read_text().splitlines()]
+    lines = [line for line in lines if line]
+    n_patches = int(lines[0])
+    index = np.array([[int(v) for v in line.split(",")] for line in lines[1 : 1 + n_patches]]) - 1
+    n_points = int(lines[1 + n_patches])
+    points = np.array([[float(v) for v in line.split(",")] for line in lines[2 + n_patches : 2 + n_patches + n_points]])
+    if index.shape != (n_patches, 16) or points.shape != (n_points, 3):
+        raise RuntimeError("data/teapot.txt is damaged")  # pragma: no cover - package data
+    out = points[index].reshape(n_patches, 4, 4, 3)
+    out.setflags(write=False)
+    return out
+
+
+def _bernstein(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cubic Bernstein basis and its derivative at ``t``, each shape (len(t), 4)."""
+    s = 1.0 - t
+    basis = np.stack([s**3, 3 * t * s**2, 3 * t**2 * s, t**3], axis=-1)
+    deriv = np.stack([-3 * s**2, 3 * s**2 - 6 * t * s, 6 * t * s - 3 * t**2, 3 * t**2], axis=-1)
+    return basis, deriv
+
+
+def bezier_patch_mesh(patches: Any, segments: int = 12) -> Mesh:
+    r"""Tessellate bicubic Bezier patches into one mesh of ``segments`` x ``segments`` cells each.
+
+    Parameters
+    ----------
+    patches : array_like, shape (P, 4, 4, 3)
+        Control points, ``patches[p, i, j]`` multiplying :math:`B_i(u) B_j(v)`.
+    segments : int
+        Cells per patch side (>= 1).
+
+    Returns
+    -------
+    Mesh
+        Normals :math:`\partial_u S \times \partial_v S`; where a patch
+        collapses to a point (the teapot's lid knob and bottom centre) the
+        derivatives are taken a hair inside the patch, where they are not
+        parallel.
+
+    Examples
+    --------
+    >>> flat = np.zeros((1, 4, 4, 3))
+    >>> flat[0, :, :, 0], flat[0, :, :, 1] = np.meshgrid(np.arange(4.0), np.arange(4.0), indexing="ij")
+    >>> mesh = bezier_patch_mesh(flat, segments=2)
+    >>> mesh.positions.shape, mesh.faces.shape, mesh.normals[0].tolist()
+    ((9, 3), (8, 3), [0.0, 0.0, 1.0])
+    """
+    cp = np.asarray(patches, dtype=np.float64)
+    if cp.ndim != 4 or cp.shape[1:] != (4, 4, 3):
+        raise ValueError(f"patches must have shape (P, 4, 4, 3), got {cp.shape}")
+    segments = check_positive_int(segments, "segments", 1, 512)
+    t = np.linspace(0.0, 1.0, segments + 1)
+    # derivatives a hair inside [0, 1]: at a collapsed edge dS/du or dS/dv vanishes exactly
+    eps = 1e-4
+    td = np.clip(t, eps, 1.0 - eps)
+    b, _ = _bernstein(t)
+    bd, dbd = _bernstein(td)
+    pos = np.einsum("ui,vj,pijc->puvc", b, b, cp)
+    du = np.einsum("ui,vj,pijc->puvc", dbd, bd, cp)
+    dv = np.einsum("ui,vj,pijc->puvc", bd, dbd, cp)
+    nrm = _unit(np.cross(du, dv))
+    count = cp.shape[0]
+    per = (segments + 1) ** 2
+    faces = np.concatenate([_grid_faces(segments, segments, p * per) for p in range(count)])
+    return _orient_and_clean(pos.reshape(-1, 3), nrm.reshape(-1, 3), faces)
+
+
+def teapot_mesh(segments: int = 10, height: float = 1.0) -> Mesh:
+    """The Utah teapot, y up, standing on y = 0, spout towards +x, ``height`` tall.
+
+    Parameters
+    ----------
+    segments : int
+        Cells per patch side (32 patches, 2 segments^2 triangles each).
+    height : float
+        Height of the lid's knob above the bottom (the data's 3.15 units).
+
+    Examples
+    --------
+    >>> mesh = teapot_mesh(4)
+    >>> round(float(mesh.bounds[1][1]), 6)
+    1.0
+    """
+    if not (np.isfinite(height) and height > 0):
+        raise ValueError(f"height must be finite and > 0, got {height!r}")
+    mesh = bezier_patch_mesh(teapot_patches(), segments)
+    # Newell's normals point inward with the patches' (u, v) order; z up -> y up is a
+    # rotation of -90 degrees about x, (x, y, z) -> (x, z, -y)
+    s = height / 3.15
+    rot = np.array([[s, 0, 0, 0], [0, 0, s, 0], [0, -s, 0, 0], [0, 0, 0, 1.0]])
+    turned = mesh.transformed(rot)
+    return _orient_and_clean(turned.positions.astype(np.float64), -turned.normals.astype(np.float64), turned.faces)
+
+
+# -- analytic shapes, tessellated ----------------------------------------------------------------
+
+
+def torus_mesh(major: float = 1.0, minor: float = 0.35, segments: int = 96) -> Mesh:
+    """A torus about the y axis, centred at the origin, with exact normals at the vertices.
+
+    Parameters
+    ----------
+    major, minor : float
+        Distance from the centre to the tube's centre, and the tube's radius
+        (0 < minor < major).
+    segments : int
+        Cells around the ring; the tube gets half as many.
+
+    Examples
+    --------
+    >>> mesh = torus_mesh(1.0, 0.25, 16)
+    >>> float(np.abs(mesh.positions[:, 1]).max()) <= 0.25 + 1e-6
+    True
+    """
+    if not (np.isfinite(major) and np.isfinite(minor) and 0 < minor < major):
+        raise ValueError(f"torus radii must satisfy 0 < minor < major, got major={major!r}, minor={minor!r}")
+    segments = check_positive_int(segments, "segments", 3, 4096)
+    ring = max(3, segments // 2)
+    phi = np.linspace(0, 2 * np.pi, segments + 1)[:, None]  # around the y axis
+    theta = np.linspace(0, 2 * np.pi, ring + 1)[None, :]  # around the tube
+    nrm = np.stack(np.broadcast_arrays(np.cos(theta) * np.cos(phi), np.sin(theta), np.cos(theta) * np.sin(phi)), -1)
+    centre = np.stack(np.broadcast_arrays(major * np.cos(phi), 0 * theta, major * np.sin(phi)), -1)
+    pos = centre + minor * nrm
+    faces = _grid_faces(segments, ring)
+    return _orient_and_clean(pos.reshape(-1, 3), nrm.reshape(-1, 3), faces)
+
+
+@cache
+def _icosphere(subdivisions: int) -> tuple[np.ndarray, np.ndarray]:
+    t = (1 + 5**0.5) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+         (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
+         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5),
+         (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    verts = [np.array(p, float) / np.linalg.norm(p) for p in v]
+    faces = f
+    for _ in range(subdivisions):
+        midpoint: dict[tuple[int, int], int] = {}
+
+        def mid(a: int, b: int) -> int:
+            key = (min(a, b), max(a, b))
+            if key not in midpoint:
+                m = verts[a] + verts[b]
+                verts.append(m / np.linalg.norm(m))
+                midpoint[key] = len(verts) - 1
+            return midpoint[key]
+
+        new = []
+        for a, b, c in faces:
+            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
+            new += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        faces = new
+    return np.array(verts), np.array(faces)
+
+
+def sphere_proxy_mesh(center: Any, radius: float, subdivisions: int = 3) -> Mesh:
+    """An icosphere that *contains* the sphere (every face plane at distance >= radius).
+
+    The GL renderer draws it as a proxy and ray-casts the true sphere in the
+    fragment shader, so its silhouette must enclose the sphere's; at
+    ``subdivisions=3`` (1280 faces) its vertices lie at most 0.5 % of the
+    radius outside the sphere.
+
+    Examples
+    --------
+    >>> mesh = sphere_proxy_mesh([0, 0, 0], 1.0, 1)
+    >>> mesh.faces.shape
+    (80, 3)
+    >>> p = mesh.positions[mesh.faces].astype(float)
+    >>> d = np.abs(np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), p[:, 0]))
+    >>> bool(np.all(d / np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1) >= 1.0))
+    True
+    """
+    subdivisions = check_positive_int(subdivisions, "subdivisions", 0, 6)
+    verts, faces = _icosphere(subdivisions)
+    p = verts[faces]
+    face_n = _unit(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))
+    inset = np.abs(np.einsum("ij,ij->i", face_n, p[:, 0])).min()
+    scale = radius / inset * (1 + 1e-5)  # float32 rounding must not cut into the sphere
+    c = np.asarray(center, dtype=np.float64)
+    return _orient_and_clean(c + verts * scale, verts, faces)
+
+
+def plane_mesh(size: float = 10.0, height: float = 0.0) -> Mesh:
+    """A square of side ``size`` at y = ``height``, normal +y (two triangles).
+
+    Examples
+    --------
+    >>> plane_mesh(2.0).faces.shape
+    (2, 3)
+    """
+    if not (np.isfinite(size) and size > 0):
+        raise ValueError(f"plane size must be finite and > 0, got {size!r}")
+    h = size / 2
+    pos = np.array([[-h, height, -h], [h, height, -h], [-h, height, h], [h, height, h]])
+    nrm = np.tile([0.0, 1.0, 0.0], (4, 1))
+    return _orient_and_clean(pos, nrm, np.array([[0, 2, 1], [1, 2, 3]]))
+
+
+# -- mesh files ------------------------------------------------------------------------------------
+
+
+def load_mesh_file(path: str | os.PathLike) -> Mesh:
+    """Read a triangle mesh (OBJ, PLY, STL, glTF/GLB, OFF) through trimesh.
+
+    Vertices are merged so that normals are smooth where faces share a
+    vertex; a glTF scene's meshes are joined with their transforms applied.
+
+    Raises
+    ------
+    FileNotFoundError
+        When ``path`` does not exist.
+    MeshFileError
+        For an unsupported extension, a file trimesh cannot read, or one with
+        no triangles (trimesh reads some corrupt files as empty meshes).
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in MESH_SUFFIXES:
+        raise MeshFileError(f"mesh file {str(path)!r}: unsupported extension {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
+    if not path.is_file():
+        raise FileNotFoundError(f"mesh file {str(path)!r} does not exist")
+    import trimesh
+
+    try:
+        loaded = trimesh.load(str(path), force="mesh")
+    except Exception as exc:  # trimesh raises anything from IndexError to KeyError on bad files
+        raise MeshFileError(f"mesh file {str(path)!r} could not be read ({type(exc).__name__}: {exc})") from exc
+    faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
+    if faces.ndim != 2 or faces.shape[0] == 0:
+        raise MeshFileError(f"mesh file {str(path)!r} has no triangles (empty or corrupt)")
+    positions = np.asarray(loaded.vertices, dtype=np.float64)
+    normals = np.asarray(loaded.vertex_normals, dtype=np.float64)
+    if not np.all(np.isfinite(positions)):
+        raise MeshFileError(f"mesh file {str(path)!r} has non-finite vertex positions")
+    normals = np.where(np.isfinite(normals), normals, 0.0)
+    bad = np.linalg.norm(normals, axis=1) < 0.5  # isolated vertices: any unit vector will do
+    normals[bad] = (0.0, 1.0, 0.0)
+    try:
+        return _orient_and_clean(positions, _unit(normals), faces.astype(np.int64))
+    except ValueError as exc:
+        raise MeshFileError(f"mesh file {str(path)!r}: {exc}") from exc
