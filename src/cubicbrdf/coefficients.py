@@ -44,12 +44,15 @@ import numpy as np
 from ._checks import as_exponent
 
 __all__ = [
+    "RATIONAL4_POLYNOMIALS",
     "CubicMonomial",
+    "Rational4",
     "CubicStable",
     "TailMonomial",
     "TailStable",
     "cubic_coefficients",
     "cubic_stable_coefficients",
+    "rational4_coefficients",
     "split_gap",
     "split_point",
     "tail_coefficients",
@@ -249,3 +252,54 @@ def tail_stable_coefficients(n: Any) -> TailStable:
     """
     n, s, q, ns = _gap_terms(n)
     return TailStable(_scalar_or_array(2.0 - 2.0 * ns), _scalar_or_array(2.0 * n - 2.0))
+
+
+# ---------------------------------------------------------------- beyond the paper: rational4
+RATIONAL4_POLYNOMIALS = (
+    (0.347199475171521, 0.03633972902911632, 0.20397200896223844, 0.33153532535687075),  # a
+    (0.028710013256240834, 0.07326422732157885, -0.31025978790201175, -1.561841404903854),  # b
+    (0.0023835134472509267, 0.05265826944343786, 0.13508488212702832, 1.4526726637695082),  # c
+)
+"""Constants p_0..p_3 of each rational4 coefficient, ``(1/2 - s) * (p_0 + p_1 s + p_2 s^2 + p_3 s^3)``.
+
+Fitted by ``scripts/fit_rational4.py`` (docs/beyond.md); the error figures
+of the method are measured with these constants, so the fit's own error is
+included in them."""
+
+
+class Rational4(NamedTuple):
+    r"""Coefficients of :math:`x / (1 + a t + b t^2 + c t^3)^4` with :math:`t = (1 - x) s^{-1}`."""
+
+    inv_s: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+
+
+def rational4_coefficients(n: Any) -> Rational4:
+    r"""Coefficients of the ``rational4`` lobe, closed form in the gap :math:`s = 1 - 0.5^{1/n}`.
+
+    .. math::
+
+        f(x) = \frac{x}{P(t)^4}, \quad P(t) = 1 + a t + b t^2 + c t^3, \quad t = \frac{1 - x}{s},
+
+        a, b, c = \left(\tfrac12 - s\right) \sum_{j=0}^{3} p_j s^j
+
+    with the constants :data:`RATIONAL4_POLYNOMIALS`. In the variable t the
+    lobe :math:`x^n = (1 - s t)^n` tends to :math:`2^{-t}` as n grows, so
+    smooth functions of s cover every real n >= 1; all three vanish at
+    n = 1 (s = 1/2), where f = x exactly.
+
+    Examples
+    --------
+    >>> r = rational4_coefficients(1)
+    >>> float(r.inv_s), float(r.a), float(r.b), float(r.c)
+    (2.0, 0.0, 0.0, 0.0)
+    >>> [round(float(v), 4) for v in rational4_coefficients(1e9)[1:]]
+    [0.1736, 0.0144, 0.0012]
+    """
+    n, s, q, ns = _gap_terms(n)
+    lead = 0.5 - s
+    # "+ 0.0" turns the -0.0 of a negative polynomial times lead = 0 (n = 1) into 0.0
+    a, b, c = (lead * (p0 + s * (p1 + s * (p2 + s * p3))) + 0.0 for p0, p1, p2, p3 in RATIONAL4_POLYNOMIALS)
+    return Rational4(*(_scalar_or_array(v) for v in (1.0 / s, a, b, c)))
