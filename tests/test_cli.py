@@ -80,7 +80,12 @@ def test_npy_to_stdout_is_refused(capsys):
     assert "needs -o" in capsys.readouterr().err
 
 
-def test_console_script_runs_demo():
-    proc = subprocess.run([sys.executable, "-m", "cubicbrdf", "demo"], capture_output=True, text=True, check=False)
+def test_console_script_runs_demo(tmp_path, gl_context):
+    # the main job: renders the default comparison into the working directory
+    proc = subprocess.run([sys.executable, "-m", "cubicbrdf", "demo"], capture_output=True, text=True, check=False,
+                          cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
-    assert "combined" in proc.stdout and "exact" in proc.stdout
+    png = tmp_path / "cubicbrdf-render.png"
+    assert png.stat().st_size > 10_000
+    assert str(png) in proc.stdout
+    assert "combined" in proc.stdout and "schlick" in proc.stdout and "PSNR" in proc.stdout

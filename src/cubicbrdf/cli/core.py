@@ -64,7 +64,14 @@ def _demo_table() -> str:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    print("cubicbrdf demo: every lobe model against exact x**n (Blinn-Phong)")
+    """The main job: the default scene rendered with exact, combined and Schlick, then the lobe table."""
+    from . import build_parser
+
+    render_args = build_parser().parse_args(["render"])
+    code = render_args.func(render_args)
+    if code != 0:
+        return code
+    print("\nEvery lobe model against exact x**n (Blinn-Phong)")
     print("(the cubic alone is only meant for x**n >= 1/2; the tail only below)\n")
     print(_demo_table())
     return 0
@@ -86,5 +93,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout, csv/json only)")
     p.set_defaults(func=_cmd_table)
 
-    p = sub.add_parser("demo", help="the main job: compare every model")
+    p = sub.add_parser("demo", help="the main job: render the default comparison (exact, combined, schlick) and a table of every model")
     p.set_defaults(func=_cmd_demo)
