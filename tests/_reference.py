@@ -43,6 +43,16 @@ def mp_reference(method, x, n, k=4):
         k = mpmath.mpf(method[7:] or k)
         y = mpmath.sqrt(n / k) * mpmath.acos(x)
         return mpmath.cos(y) ** k if y < mpmath.pi / 2 else mpmath.mpf(0)
+    if method == "rational4":
+        # x / (1 + a t + b t^2 + c t^3)^4, t = (1 - x)/s, coefficients from the
+        # fitted constants (their definition), evaluated here at 50 digits
+        from cubicbrdf.coefficients import RATIONAL4_POLYNOMIALS
+
+        _, s = mp_split(n)
+        a, b, c = ((mpmath.mpf("0.5") - s) * sum(mpmath.mpf(p) * s**j for j, p in enumerate(poly))
+                   for poly in RATIONAL4_POLYNOMIALS)
+        t = (1 - x) / s
+        return x / (1 + a * t + b * t**2 + c * t**3) ** 4
     q, _ = mp_split(n)
     a, b, c, d = mp_paper_cubic(n)
     A, B = mp_paper_tail(n)

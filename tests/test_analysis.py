@@ -56,6 +56,13 @@ def reference(model, x, n):
         return x / (n - n * x + x)
     if model == "sg":
         return np.exp(-n * (1 - x))
+    if model == "rational4":
+        from cubicbrdf.coefficients import RATIONAL4_POLYNOMIALS
+
+        s = 1 - q
+        a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in RATIONAL4_POLYNOMIALS)
+        t = (1 - x) / s
+        return x / (1 + a * t + b * t**2 + c * t**3) ** 4
     if model.startswith("power_k"):
         k = float(model[7:])
         y = math.sqrt(n / k) * np.arccos(x)

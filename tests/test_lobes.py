@@ -23,6 +23,7 @@ from cubicbrdf.lobes import (
 
 ALL = sorted(LOBE_METHODS)
 STABLE_PIECES = ("cubic", "tail", "combined")
+FLOAT32_STABLE = (*STABLE_PIECES, "rational4")
 
 
 # ---------------------------------------------------------------- reference values
@@ -135,12 +136,13 @@ def _float32_error(method, n, form):
     if method == "cubic":
         keep = x64**n >= 0.5
         x32, x64 = x32[keep], x64[keep]
-    got = lobe(x32, n, method, form=form)
+    got = lobe(x32, n, method, **({"form": form} if method in STABLE_PIECES else {}))
     assert got.dtype == np.float32
-    return float(np.max(np.abs(got.astype(np.float64) - lobe(x64, n, method, form=form))))
+    ref = lobe(x64, n, method, **({"form": form} if method in STABLE_PIECES else {}))
+    return float(np.max(np.abs(got.astype(np.float64) - ref)))
 
 
-@pytest.mark.parametrize("method", STABLE_PIECES)
+@pytest.mark.parametrize("method", FLOAT32_STABLE)
 def test_stable_forms_float32_within_1e6_for_n_up_to_10000(method):
     worst = max(_float32_error(method, n, "stable") for n in F32_N)
     assert worst <= 1e-6, worst
@@ -263,3 +265,25 @@ def test_bad_form():
 def test_package_exports():
     for name in cubicbrdf.__all__:
         assert hasattr(cubicbrdf, name), name
+
+
+@settings(max_examples=150, deadline=None)
+@given(n=st.floats(1, 1000))
+def test_rational4_is_a_bounded_monotone_lobe_for_any_real_n(n):
+    x = np.linspace(0, 1, 20001)
+    f = lobe(x, n, "rational4")
+    assert f[0] == 0 and f[-1] == 1
+    assert f.min() >= 0 and f.max() <= 1
+    assert np.all(np.diff(f) >= 0)
+    assert np.all(lobe_derivative(x, n, "rational4") >= 0)
+
+
+@pytest.mark.parametrize("n", [1, 1.68, 2, 5, 25, 100, 256, 1000])
+def test_rational4_meets_the_issue_targets(n):
+    # whole lobe <= 1 % of the peak, epicentre relative <= 0.6 % (docs/beyond.md)
+    x = np.unique(np.concatenate([np.linspace(0, 1, 200001), 1 - np.geomspace(1e-9, 1e-2, 2000)]))
+    exact = x**n
+    err = np.abs(lobe(x, n, "rational4") - exact)
+    assert err.max() <= 0.01
+    epi = exact >= 0.5
+    assert (err[epi] / exact[epi]).max() <= 0.006

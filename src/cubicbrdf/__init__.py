@@ -38,6 +38,7 @@ from importlib.metadata import PackageNotFoundError, version
 from .coefficients import (
     cubic_coefficients,
     cubic_stable_coefficients,
+    rational4_coefficients,
     split_gap,
     split_point,
     tail_coefficients,
@@ -46,6 +47,7 @@ from .coefficients import (
 from .geometry import blinn_cosine, half_vector, mirror_direction, phong_cosine
 from .lobes import (
     LOBE_METHODS,
+    RECOMMENDED_METHOD,
     LobeModel,
     combined_lobe,
     cubic_lobe,
@@ -53,6 +55,7 @@ from .lobes import (
     lobe,
     lobe_derivative,
     power_k_lobe,
+    rational4_lobe,
     schlick_lobe,
     sg_lobe,
     tail_lobe,
@@ -67,6 +70,7 @@ except PackageNotFoundError:  # running from a source tree without installation
 
 __all__ = [
     "LOBE_METHODS",
+    "RECOMMENDED_METHOD",
     "LobeModel",
     "__version__",
     "blinn_cosine",
@@ -82,6 +86,8 @@ __all__ = [
     "mirror_direction",
     "phong_cosine",
     "power_k_lobe",
+    "rational4_coefficients",
+    "rational4_lobe",
     "schlick_lobe",
     "sg_lobe",
     "shade",

@@ -89,13 +89,13 @@ __all__ = [
     "whole_lobe_errors",
 ]
 
-EPICENTRE_MODELS = ("cubic", "schlick", "sg", "power_k2", "power_k4", "power_k8")
+EPICENTRE_MODELS = ("cubic", "schlick", "sg", "power_k2", "power_k4", "power_k8", "rational4")
 """Models whose epicentre error is measured (the issue's list)."""
 
-TAIL_MODELS = ("tail", "schlick", "sg")
+TAIL_MODELS = ("tail", "schlick", "sg", "rational4")
 """Models whose tail-band relative error is measured."""
 
-WHOLE_LOBE_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8", "cubic")
+WHOLE_LOBE_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8", "cubic", "rational4")
 """Models whose whole-lobe absolute error is measured (the cubic to show why it fails)."""
 
 VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
@@ -104,7 +104,7 @@ VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
 """Names for a model with options: ``combined_monomial`` is the paper's formulas as written."""
 
 FLOAT16_MODELS = ("exact", "combined", "tail", "cubic", "schlick", "sg",
-                  "power_k2", "power_k4", "power_k8", "combined_monomial")
+                  "power_k2", "power_k4", "power_k8", "combined_monomial", "rational4")
 """Models evaluated in float16; ``exact`` is the floor set by float16 rounding itself."""
 
 TAIL_BANDS = ((0.42, 0.5), (0.37, 0.42), (0.27, 0.37), (0.1, 0.27), (0.01, 0.1))

@@ -27,6 +27,7 @@ from .._checks import as_exponent
 from ..coefficients import (
     cubic_coefficients,
     cubic_stable_coefficients,
+    rational4_coefficients,
     split_point,
     tail_coefficients,
     tail_stable_coefficients,
@@ -120,6 +121,8 @@ _LOBES = [
                lambda n, **_: {"q": _f(split_point(n)),
                                **{k: _f(v) for k, v in cubic_coefficients(n)._asdict().items() if k != "d"},
                                **{k: _f(v) for k, v in tail_coefficients(n)._asdict().items()}}),
+    ShaderLobe("rational4", "rational4", "cubicbrdf_rational4", "CubicbrdfRational4", ("inv_s", "a", "b", "c"),
+               lambda n, **_: {k: _f(v) for k, v in rational4_coefficients(n)._asdict().items()}),
 ]
 
 SHADER_LOBES: Mapping[str, ShaderLobe] = MappingProxyType({lobe.key: lobe for lobe in _LOBES})

@@ -20,8 +20,10 @@ side-by-side comparison), ``specColor``; with ``model="all"`` also ``model``
 from __future__ import annotations
 
 import re
+from string import Template
 
 from .._checks import normalise_name
+from ..coefficients import RATIONAL4_POLYNOMIALS
 from ..lobes import LOBE_METHODS, get_model
 from . import glsl_source, library_source, shader_lobe
 
@@ -36,10 +38,17 @@ BRDF_EXPLORER_MODELS = tuple(LOBE_METHODS)
 """Models of the ``model="all"`` file, in the order of its ``model`` parameter."""
 
 
+def _from_n_source() -> str:
+    """from_n.glsl with the rational4 fit constants filled in from their one definition."""
+    values = {f"{name}{j}": repr(float(p)) for name, poly in zip("abc", RATIONAL4_POLYNOMIALS)
+              for j, p in enumerate(poly)}
+    return Template(glsl_source("from_n")).substitute(values)
+
+
 def _from_n_blocks() -> dict[str, str]:
     """from_n.glsl split into its functions: name -> source."""
     blocks = {}
-    for block in re.split(r"\n\s*\n", glsl_source("from_n")):
+    for block in re.split(r"\n\s*\n", _from_n_source()):
         m = re.search(r"^\w+ (cubicbrdf_\w+)\(", block, re.M)
         if m:
             blocks[m.group(1)] = block.strip()

@@ -67,3 +67,15 @@ CubicbrdfCombined cubicbrdf_combined_from_n(float n) {
     c.beta = g.beta;
     return c;
 }
+
+CubicbrdfRational4 cubicbrdf_rational4_from_n(float n) {
+    // a, b, c = (1/2 - s) (p0 + p1 s + p2 s^2 + p3 s^3): RATIONAL4_POLYNOMIALS
+    float s = cubicbrdf_gap(n);
+    float lead = 0.5 - s;
+    CubicbrdfRational4 c;
+    c.inv_s = 1.0 / s;
+    c.a = lead * (${a0} + s * (${a1} + s * (${a2} + s * ${a3})));
+    c.b = lead * (${b0} + s * (${b1} + s * (${b2} + s * ${b3})));
+    c.c = lead * (${c0} + s * (${c1} + s * (${c2} + s * ${c3})));
+    return c;
+}

@@ -21,22 +21,24 @@ evaluators here or (``backend=``) to the compiled kernels of
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
+from types import MappingProxyType, ModuleType
 from typing import Any
 
 import numpy as np
 
 from .. import kernels as _kernels  # light: imports numba only when a kernel is loaded
 from .._checks import _real_array, as_cosine, as_exponent, check_choice, check_options, finish, prepare
-from . import combined, cubic, exact, lagarde2012, power_k, schlick1994, tail
+from . import combined, cubic, exact, lagarde2012, power_k, rational4, schlick1994, tail
 from ._forms import check_form
 from .combined import combined_lobe, combined_lobe_derivative
 from .cubic import cubic_lobe, cubic_lobe_derivative
 from .exact import exact_lobe, exact_lobe_derivative
 from .lagarde2012 import sg_lobe, sg_lobe_derivative
 from .power_k import power_k_lobe, power_k_lobe_derivative
+from .rational4 import rational4_lobe, rational4_lobe_derivative
 from .schlick1994 import schlick_lobe, schlick_lobe_derivative
 from .tail import tail_lobe, tail_lobe_derivative
 
@@ -53,6 +55,9 @@ __all__ = [
     "lobe_derivative",
     "power_k_lobe",
     "power_k_lobe_derivative",
+    "RECOMMENDED_METHOD",
+    "rational4_lobe",
+    "rational4_lobe_derivative",
     "schlick_lobe",
     "schlick_lobe_derivative",
     "sg_lobe",
@@ -138,7 +143,16 @@ LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
                       options=_FORM, kernel="tail"),
     "combined": LobeModel("combined", combined._value, combined._derivative,
                           "combined gg (paper)", _PAPER, options=_FORM, kernel="combined"),
+    "rational4": LobeModel("rational4", rational4._value, rational4._derivative, "rational4 x/P(t)^4",
+                           "cubicbrdf, docs/beyond.md", kernel="rational4"),
 })
+
+RECOMMENDED_METHOD = "rational4"
+"""The method we recommend, on the evidence of docs/beyond.md: one rational
+function, <= 0.52 % of the peak over the whole lobe and <= 0.31 % relative in
+the epicentre for every real n in [1, 1000], and cheaper than the paper's
+combined lobe on every backend. ``lobe()``'s default stays the paper's
+``"combined"``."""
 
 
 def get_model(method: Any) -> LobeModel:
@@ -150,8 +164,12 @@ def _backend(backend: Any) -> str:
     return check_choice(backend, _kernels.BACKENDS, what="backend")
 
 
-def _uses_kernel(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -> bool:
-    """Whether to run ``model`` on the compiled kernels (errors for an impossible "numba")."""
+def _output_size(x: np.ndarray, n: np.ndarray) -> int:
+    return x.size if n.ndim == 0 else math.prod(np.broadcast_shapes(x.shape, n.shape))
+
+
+def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -> ModuleType | None:
+    """The kernel module to run ``model`` on, or None for numpy (errors for an impossible "numba")."""
     if backend == "numba":
         if model.kernel is None:
             raise ValueError(f"method {model.name!r} has no compiled kernel; use backend='numpy'")
@@ -162,19 +180,18 @@ def _uses_kernel(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -
             )
         if not _kernels.available():
             raise ImportError("backend 'numba' needs the numba package, which is not installed")
-        return True
+        return _kernels.load(model.kernel)
     if (
         model.kernel is None
         or x.dtype not in _kernels.DTYPES
-        or max(x.size, n.size) < _kernels.AUTO_MIN_SIZE
+        or _output_size(x, n) < _kernels.AUTO_MIN_SIZE
         or not _kernels.available()
     ):
-        return False
+        return None
     try:
-        _kernels.load(model.kernel)
+        return _kernels.load(model.kernel)
     except ImportError:  # numba present but broken: "auto" quietly stays on numpy
-        return False
-    return True
+        return None
 
 
 def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **options: Any) -> Any:
@@ -219,8 +236,9 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
     dtype('float32')
     >>> round(float(lobe(0.99, 25, method="power_k", k=8)), 4)
     0.7764
-    >>> float(lobe(0.99, 25, method="tail", backend="numpy"))
-    0.5882352941176471
+    >>> x = np.linspace(0, 1, 5, dtype=np.float32)
+    >>> bool(np.array_equal(lobe(x, 25, backend="numpy"), lobe(x, 25, backend="numba")))
+    True
     """
     model = get_model(method)
     resolved = model.resolve_options(options)
@@ -233,8 +251,9 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
         xa = xa.astype(np.result_type(xa, 1.0), copy=False)
         na = as_exponent(n)
         scalar = xa.ndim == 0 and na.ndim == 0
-        if _uses_kernel(model, backend, xa, na):
-            return finish(_kernels.load(model.kernel)._value(xa, na, **resolved), scalar)
+        kernel = _kernel_for(model, backend, xa, na)
+        if kernel is not None:
+            return finish(kernel._value(xa, na, **resolved), scalar)
         xa = as_cosine(xa)
     return finish(model.value(xa, na, **resolved), scalar)
 

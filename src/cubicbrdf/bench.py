@@ -1,0 +1,253 @@
+"""The benchmark harness behind ``cubicbrdf bench``: every lobe on every backend.
+
+Three measurements, all as ratios measured side by side in one run:
+
+- **cpu**: throughput (values per second) of :func:`cubicbrdf.lobe` over
+  float32 cosines on each CPU backend (numpy; numba with all threads and with
+  one), beside ``np.power(x, n)`` (what users write today) and a plain array
+  copy (the memory-bandwidth limit). Two inputs: x uniform in [0, 1] (most
+  values in the tail) and the N.H values of a rendered frame.
+- **gl**: the marginal cost of each lobe in an ALU-bound fragment shader
+  (many lights per pixel, the lobe per light) minus a baseline shader that
+  does everything but the lobe; wall clock around the draw plus
+  ``ctx.finish()`` (timer queries are meaningless on llvmpipe). Two
+  variants: coefficients read from the uniform struct inside the light loop
+  ("uniform") and loaded once per fragment ("load", the library's
+  ``cubicbrdf_load_*``).
+- **frame**: the default scene at 1920x1080 with 1, 16 and 64 lights.
+
+Every figure is a median of repeated runs after warm-up. The exponent and
+coefficients are runtime values (uniforms) everywhere.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from string import Template
+from typing import Any
+
+import numpy as np
+
+from ._checks import check_positive_int
+from .lobes import LOBE_METHODS, lobe
+
+__all__ = ["BenchConfig", "bench_cpu", "bench_gl", "machine_info", "median_time"]
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    """What to measure and how long.
+
+    Attributes
+    ----------
+    size : int
+        Number of float32 values for the CPU benchmark (2**22 by default).
+    reps : int
+        Timed repetitions per figure (median reported), >= 1; 7 by default.
+    n : float
+        Specular exponent of every lobe.
+    gl_size : (int, int)
+        Framebuffer of the GL ALU benchmark.
+    gl_lights : int
+        Lights per pixel in the GL ALU benchmark.
+    frame_size : (int, int)
+        Frame of the scene benchmark.
+    frame_lights : tuple of int
+        Light counts of the scene benchmark.
+    methods : tuple of str
+        Lobe methods to measure (all by default).
+    """
+
+    size: int = 2**22
+    reps: int = 7
+    n: float = 25.0
+    gl_size: tuple[int, int] = (512, 512)
+    gl_lights: int = 64
+    frame_size: tuple[int, int] = (1920, 1080)
+    frame_lights: tuple[int, ...] = (1, 16, 64)
+    methods: tuple[str, ...] = field(default_factory=lambda: tuple(LOBE_METHODS))
+
+    def __post_init__(self) -> None:
+        check_positive_int(self.size, "size", minimum=1, maximum=2**28)
+        check_positive_int(self.reps, "reps", minimum=1, maximum=1000)
+        check_positive_int(self.gl_lights, "gl_lights", minimum=1, maximum=256)
+
+    @classmethod
+    def quick(cls, size: int | None = None) -> BenchConfig:
+        """A configuration that finishes in well under a minute on two cores."""
+        return cls(size=size or 2**20, reps=3, gl_size=(256, 256), gl_lights=32, frame_size=(640, 360),
+                   frame_lights=(1, 16))
+
+
+def median_time(fn: Callable[[], Any], reps: int, warmup: int = 2) -> float:
+    """Median wall-clock seconds of ``fn()`` over ``reps`` runs after ``warmup`` untimed runs.
+
+    Examples
+    --------
+    >>> median_time(lambda: sum(range(100)), reps=3) > 0
+    True
+    """
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(reps):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def _cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine_info(gl: dict[str, str] | None = None) -> dict[str, Any]:
+    """CPU, cores, GL renderer and library versions, for the benchmark report."""
+    from . import __version__
+
+    info: dict[str, Any] = {
+        "cpu": _cpu_model(),
+        "cores": os.cpu_count(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "cubicbrdf": __version__,
+    }
+    try:
+        import numba
+
+        info["numba"] = numba.__version__
+        info["numba_threads"] = numba.config.NUMBA_NUM_THREADS
+    except ImportError:
+        info["numba"] = None
+    if gl:
+        info["gl"] = gl
+    return info
+
+
+def _numba_threads() -> Any:
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba
+
+
+def bench_cpu(x: np.ndarray, config: BenchConfig) -> dict[str, Any]:
+    """Throughput (values/s) of every lobe on every CPU backend, np.power and a copy, over ``x``.
+
+    Returns
+    -------
+    dict
+        ``{"<model>": {"<backend>": values_per_s}, "np.power": v, "copy": v}``
+        with backends ``numpy``, ``numba`` (all threads) and ``numba_1thread``.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float32)
+    size = x.size
+    n = float(config.n)
+    out: dict[str, Any] = {
+        "np.power": size / median_time(lambda: np.power(x, np.float32(n)), config.reps),
+        "copy": size / median_time(lambda: x.copy(), config.reps),
+    }
+    numba = _numba_threads()
+    for method in config.methods:
+        row = {"numpy": size / median_time(lambda: lobe(x, n, method, backend="numpy"), config.reps)}
+        if numba is not None and LOBE_METHODS[method].kernel is not None:
+            row["numba"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
+            threads = numba.get_num_threads()
+            numba.set_num_threads(1)
+            try:
+                row["numba_1thread"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
+            finally:
+                numba.set_num_threads(threads)
+        row["auto"] = size / median_time(lambda: lobe(x, n, method), config.reps)
+        out[method] = row
+    return out
+
+
+def _gl_source(library: str, declarations: str, prologue: str, call: str, lights: int) -> str:
+    template = resources.files("cubicbrdf.glsl").joinpath("templates", "bench_lights.frag.tmpl").read_text()
+    return Template(template).substitute(library=library, declarations=declarations, prologue=prologue,
+                                         call=call, lights=lights)
+
+
+def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "uniform")) -> dict[str, Any]:
+    """Marginal cost (ms per frame) of each lobe in the ALU-bound light-loop shader.
+
+    Returns
+    -------
+    dict
+        ``{"<model>": {"marginal_ms": t, "uniform_marginal_ms": t2, "ratio_to_pow": r}, "baseline_ms": b,
+        "evaluations": width * height * lights}``; ``marginal_ms`` is the
+        "load" variant.
+    """
+    from .glsl import library_source, shader_lobe, shader_uniforms
+    from .glsl.device import VERTEX_SHADER
+
+    width, height = config.gl_size
+    lights = config.gl_lights
+    rng = np.random.default_rng(1)
+    to_light = rng.normal(size=(lights, 3))
+    to_light[:, 2] = np.abs(to_light[:, 2]) * 2
+    to_light /= np.linalg.norm(to_light, axis=1, keepdims=True)
+    fbo = ctx.simple_framebuffer((width, height), components=4, dtype="f4")
+    programs = []
+
+    def run(source: str, uniforms: dict[str, Any]) -> float:
+        prog = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
+        programs.append(prog)
+        prog["u_to_light"].write(to_light.astype("f4").tobytes())
+        prog["u_size"].value = (float(width), float(height))
+        for name, value in uniforms.items():
+            if name in prog:
+                prog[name].value = value
+        vao = ctx.vertex_array(prog, [])
+        fbo.use()
+
+        def draw() -> None:
+            vao.render(vertices=3)
+            ctx.finish()
+
+        try:
+            return median_time(draw, config.reps) * 1e3
+        finally:
+            vao.release()
+
+    try:
+        baseline = run(_gl_source("", "", "", "x", lights), {})
+        out: dict[str, Any] = {"baseline_ms": baseline, "evaluations": width * height * lights}
+        for method in config.methods:
+            sl = shader_lobe(method)
+            uniforms = {f"u_lobe.{k}": v for k, v in shader_uniforms(method, config.n).items()}
+            decl = f"uniform {sl.struct} u_lobe;"
+            row = {}
+            if "load" in variants:
+                src = _gl_source(library_source([sl.key]), decl, f"{sl.struct} c = {sl.load}(u_lobe);",
+                                 f"{sl.function}(x, c)", lights)
+                row["marginal_ms"] = run(src, uniforms) - baseline
+            if "uniform" in variants:
+                src = _gl_source(library_source([sl.key]), decl, "", f"{sl.function}(x, u_lobe)", lights)
+                row["uniform_marginal_ms"] = run(src, uniforms) - baseline
+            out[method] = row
+        pow_cost = out.get("exact", {})
+        for method in config.methods:
+            for key in ("marginal_ms", "uniform_marginal_ms"):
+                if key in out[method] and key in pow_cost and pow_cost[key] > 0:
+                    out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
+        return out
+    finally:
+        for prog in programs:
+            prog.release()
+        fbo.release()

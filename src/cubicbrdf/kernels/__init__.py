@@ -1,0 +1,151 @@
+r"""Compiled CPU kernels (numba), one module per lobe model, as in :mod:`cubicbrdf.lobes`.
+
+Each module holds, for its model (and each ``form`` where the model has
+one), a fused loop that clamps x to [0, 1] (NaN stays NaN) and evaluates
+the lobe in one pass, in the input's dtype (float32 or float64). The
+model's coefficients are computed once on the host, in float64, by
+:mod:`cubicbrdf.coefficients`, cast to the input dtype and passed to the
+kernel as runtime arguments: never per value and never as compile-time
+literals. The kernels do the numpy backend's operations in the same order
+without fast-math, so the rational lobes (schlick, cubic, tail, combined,
+both forms) agree with it bit for bit, exact and sg to an ulp of
+``pow``/``exp`` (another libm), and power-k to ~5e-7 in float32 (its scale
+and power amplify an ulp of arcsin/cos).
+
+Nothing here imports numba until a kernel is first used: ``import cubicbrdf``
+stays fast, and :func:`cubicbrdf.lobe` only loads this backend for outputs
+of at least :data:`AUTO_MIN_SIZE` values (or when asked with
+``backend="numba"``). Compiled code is cached on disk (numba ``cache=True``,
+in ``kernels/__pycache__`` or numba's user cache directory), so only the
+first process to use a kernel pays its compilation (~0.3-0.7 s per model,
+form, dtype and scalar/array n); later ones load it in milliseconds.
+
+Large inputs run on numba's thread pool (smaller ones on one thread, where
+waking the pool would cost more than it saves); :func:`threads` sets how
+many threads they use, e.g. one to compare models on one core. A process
+forked from one that loaded the kernels runs them on one thread (GNU OpenMP
+would kill it otherwise).
+
+On a machine shared with other busy processes, set ``OMP_WAIT_POLICY=PASSIVE``
+before the first kernel runs (``cubicbrdf bench`` does): with OpenMP's
+default, idle workers spin, and when another process competes for the cores
+every parallel region can wait a whole time slice for a descheduled
+spinner. Measured on a 2-core VM with one busy neighbour: the combined lobe
+on 2^22 float32 values took 8 ms on two threads instead of 0.8 ms; passive
+waiting costs ~60 us per parallel call instead. The library itself leaves
+the environment alone.
+
+Examples
+--------
+>>> from cubicbrdf.kernels import BACKENDS, available
+>>> BACKENDS
+('auto', 'numpy', 'numba')
+>>> isinstance(available(), bool)
+True
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Iterator
+from contextlib import contextmanager
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+
+__all__ = ["AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "available", "load", "num_threads", "threads"]
+
+BACKENDS = ("auto", "numpy", "numba")
+"""Values of the ``backend=`` argument of :func:`cubicbrdf.lobe`."""
+
+DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
+"""Working dtypes the kernels are compiled for; others (float16, longdouble) use numpy."""
+
+AUTO_MIN_SIZE = 1 << 16
+"""Smallest output size (65536 values) for which ``backend="auto"`` uses the kernels.
+
+Measured on a 2-core Xeon VM, float32, n = 25, numba's disk cache warm:
+
+- Per call, once loaded, a kernel is never slower than the numpy backend
+  for the rational lobes (both pay ~30 us of argument checks and
+  coefficients; the kernel adds ~2 us): combined 32 vs 38 us at 1 value,
+  35 vs 80 us at 16384, 43 vs 219 us at 65536, 0.8-1.4 vs 23 ms at 2^22.
+  (One exception: exact x^n in float64, where numpy's SIMD pow is ~2x
+  faster than the C library's pow on one thread.)
+- Once per process, the first kernel costs ~0.35 s (importing numba 0.11 s,
+  starting its thread pool and loading the kernel from the cache 0.25 s),
+  every further one ~4 ms; a kernel not yet in the cache compiles in ~0.5 s.
+
+So the per-call crossover is ~1 value, and the threshold is set by the
+one-off cost instead: below 65536 values a call saves < 0.2 ms, so scripts
+that evaluate a few values never load numba; above it a few thousand calls,
+or a few frame-sized ones (2 Mpixel: ~15 ms saved each), repay the start.
+"""
+
+_numba_state: dict[str, Any] = {}
+
+
+def available() -> bool:
+    """Whether numba can be imported (checked without importing it).
+
+    Examples
+    --------
+    >>> available() in (True, False)
+    True
+    """
+    if "available" not in _numba_state:
+        _numba_state["available"] = importlib.util.find_spec("numba") is not None
+    return bool(_numba_state["available"])
+
+
+def load(name: str) -> ModuleType:
+    """Import the kernel module ``cubicbrdf.kernels.<name>`` (imports numba on first use).
+
+    Raises ImportError when numba is missing or broken; :func:`available`
+    then turns false, so ``backend="auto"`` falls back to numpy.
+    """
+    try:
+        return importlib.import_module(f"{__name__}.{name}")
+    except ImportError:
+        _numba_state["available"] = False
+        raise
+
+
+def _import_numba() -> ModuleType:
+    """Import numba (on first use of a kernel only)."""
+    import numba
+
+    return numba
+
+
+def num_threads() -> int:
+    """Threads the kernels run on now (numba's ``get_num_threads``)."""
+    return int(_import_numba().get_num_threads())
+
+
+@contextmanager
+def threads(count: int | None) -> Iterator[int]:
+    """Run the kernels on ``count`` threads inside a ``with`` block (None: all of them).
+
+    Use ``threads(1)`` to compare models on one core ("same backend, same
+    threads"). The setting is numba's and is thread-local; the previous
+    value is restored on exit.
+
+    Examples
+    --------
+    >>> import numpy as np, cubicbrdf
+    >>> with threads(1) as used:
+    ...     y = cubicbrdf.lobe(np.full(4, 0.5), 1.0, backend="numba")
+    >>> used, y.tolist()
+    (1, [0.5, 0.5, 0.5, 0.5])
+    """
+    numba = _import_numba()
+    previous = numba.get_num_threads()
+    wanted = numba.config.NUMBA_NUM_THREADS if count is None else count
+    numba.set_num_threads(wanted)
+    try:
+        yield wanted
+    finally:
+        numba.set_num_threads(previous)

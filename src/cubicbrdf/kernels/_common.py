@@ -1,0 +1,124 @@
+"""What every compiled kernel shares: jit options, clamp, coefficient access and the launcher.
+
+A kernel is one ``@njit`` function ``kernel(x, out, serial, *coefficients)``
+over flat arrays. Each coefficient is either a scalar (the fast path: a
+scalar n) or an array as long as ``x`` (an array n, broadcast on the host);
+:func:`at` reads either, so one definition serves both and numba compiles
+each combination only when it is first used. ``serial`` picks a plain loop
+for small inputs, where waking the thread pool would cost more than it saves.
+
+numba's disk cache is keyed on the source file of each kernel only: after
+editing this file (or ``cubic.py`` / ``tail.py``, whose pieces ``combined.py``
+inlines) delete ``kernels/__pycache__`` so that no stale machine code is
+reused. CI starts from a clean tree and so always compiles afresh.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from . import _import_numba
+
+_import_numba()  # first: it sets the OpenMP wait policy before numba starts its pool
+
+from numba import njit, types  # noqa: E402
+from numba.extending import overload  # noqa: E402
+
+# parallel: prange loops run on numba's thread pool (numba.set_num_threads
+# picks how many). error_model="numpy": a division needs no ZeroDivisionError
+# check per element, which is what lets LLVM vectorise the loops (with the
+# Python model the serial combined lobe ran 7x slower), and x/0 gives inf as
+# in numpy. cache: compiled code is kept on disk, so a new process only loads
+# it. No fastmath: the kernels round like the numpy backend, operation by
+# operation (no reassociation, no FMA contraction).
+# The GIL stays held (no nogil): with numba's workqueue threading layer (the
+# fallback where OpenMP and TBB are missing) two threads launching kernels at
+# once would abort the process.
+JIT = {"parallel": True, "cache": True, "error_model": "numpy"}
+
+PARALLEL_MIN_SIZE = 1 << 21
+"""Inputs shorter than this run the serial loop, for the lobes that cost ~0.3 ns a value.
+
+Waking the pool costs ~60 us; a serial rational lobe does 2^20 float32 values
+in ~0.3 ms, at memory speed (more threads only help past the caches). The
+lobes that call libm (exact, sg, power-k: 3-25 ns a value) pass lower ones.
+"""
+
+# GNU OpenMP cannot be used again in a child forked from a process whose pool
+# it started: the child is killed ("fork() called from a process already using
+# GNU OpenMP"), e.g. in a fork-based multiprocessing pool. So a process that
+# did not import this module itself (a fork child of one that did) only ever
+# runs the serial loops, which never touch the thread pool.
+_PID = os.getpid()
+
+
+@njit(inline="always")
+def clamp(x):
+    """x clamped to [0, 1] in its own dtype; NaN fails both tests and stays NaN."""
+    zero = type(x)(0)
+    one = type(x)(1)
+    x = zero if x < zero else x
+    return one if x > one else x
+
+
+def at(c, i):
+    """Coefficient ``c`` for element ``i``: ``c[i]`` for an array, ``c`` itself for a scalar."""
+    raise NotImplementedError("only callable from compiled code")
+
+
+@overload(at, inline="always")
+def _at(c, i):
+    if isinstance(c, types.Array):
+        return lambda c, i: c[i]
+    return lambda c, i: c
+
+
+def _flat(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a).reshape(-1)
+
+
+def _broadcast_flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    # broadcast_to gives a read-only view, which numba types (and compiles)
+    # separately: only use it where the shape really changes, then copy.
+    return _flat(a if a.shape == shape else np.broadcast_to(a, shape))
+
+
+def launch(
+    x: np.ndarray,
+    n: np.ndarray,
+    kernel: Callable[..., None],
+    coefficients: Sequence[Any],
+    uniforms: Sequence[float] = (),
+    parallel_min: int = PARALLEL_MIN_SIZE,
+) -> np.ndarray:
+    """Run ``kernel`` over ``x`` and return the lobe, shaped ``broadcast(x, n)``.
+
+    ``x`` is validated but not clamped, in float32 or float64; ``n`` is the
+    validated float64 exponent; ``coefficients`` are the model's float64
+    host-side values (scalars or arrays shaped like ``n``), cast here once to
+    ``x.dtype`` and handed to the kernel as runtime arguments, followed by
+    the ``uniforms`` (constants that do not depend on n, cast likewise). A
+    scalar ``n`` takes the fast path (no copy of a contiguous ``x``); an
+    array ``n`` is broadcast on the host, coefficients included.
+    """
+    dtype = x.dtype
+    consts = [dtype.type(u) for u in uniforms]
+    if n.ndim == 0:
+        out = np.empty(x.shape, dtype)
+        xs = _flat(x)
+        cs = [dtype.type(c) for c in coefficients]
+    else:
+        shape = np.broadcast_shapes(x.shape, n.shape)
+        out = np.empty(shape, dtype)
+        if not out.size:
+            return out
+        xs = _broadcast_flat(x, shape)
+        cs = [_broadcast_flat(np.asarray(c).astype(dtype), shape) for c in coefficients]
+    if out.size:
+        serial = out.size < parallel_min or os.getpid() != _PID
+        kernel(xs, out.reshape(-1), serial, *cs, *consts)
+    return out

@@ -1,0 +1,74 @@
+r"""Compiled combined lobe gg of the paper, both forms (see :mod:`cubicbrdf.lobes.combined`).
+
+.. math:: gg(x) = \mathrm{select}(x \ge q,\; f(x),\; g(x))
+
+Both pieces are computed and one is selected, as in the numpy backend. With
+no data-dependent branch LLVM vectorises the loop, so it runs at the same
+speed whatever the distribution of x (uniform, or clustered around q); a
+written ``if`` measured the same to 10 % slower (LLVM if-converts it into
+the same select where it can).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..coefficients import (
+    cubic_coefficients,
+    cubic_stable_coefficients,
+    split_point,
+    tail_coefficients,
+    tail_stable_coefficients,
+)
+from . import cubic, tail
+from ._common import JIT, at, clamp, launch
+
+_cubic_stable = cubic.stable_piece
+_cubic_monomial = cubic.monomial_piece
+_tail_stable = tail.stable_piece
+_tail_monomial = tail.monomial_piece
+
+
+@njit(inline="always")
+def _stable(x, q, inv_s, h1, h2, alpha, beta):
+    f = _cubic_stable(x, inv_s, h1, h2)
+    g = _tail_stable(x, alpha, beta)
+    return f if x >= q else g
+
+
+@njit(inline="always")
+def _monomial(x, q, a, b, c, A, B):
+    f = _cubic_monomial(x, a, b, c)
+    g = _tail_monomial(x, A, B)
+    return f if x >= q else g
+
+
+@njit(**JIT)
+def stable_kernel(x, out, serial, q, inv_s, h1, h2, alpha, beta):
+    if serial:
+        for i in range(x.size):
+            out[i] = _stable(clamp(x[i]), at(q, i), at(inv_s, i), at(h1, i), at(h2, i),
+                             at(alpha, i), at(beta, i))
+    else:
+        for i in prange(x.size):
+            out[i] = _stable(clamp(x[i]), at(q, i), at(inv_s, i), at(h1, i), at(h2, i),
+                             at(alpha, i), at(beta, i))
+
+
+@njit(**JIT)
+def monomial_kernel(x, out, serial, q, a, b, c, A, B):
+    if serial:
+        for i in range(x.size):
+            out[i] = _monomial(clamp(x[i]), at(q, i), at(a, i), at(b, i), at(c, i), at(A, i), at(B, i))
+    else:
+        for i in prange(x.size):
+            out[i] = _monomial(clamp(x[i]), at(q, i), at(a, i), at(b, i), at(c, i), at(A, i), at(B, i))
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    q = split_point(n)
+    if form == "monomial":
+        a, b, c, _ = cubic_coefficients(n)
+        return launch(x, n, monomial_kernel, (q, a, b, c, *tail_coefficients(n)))
+    return launch(x, n, stable_kernel, (q, *cubic_stable_coefficients(n), *tail_stable_coefficients(n)))

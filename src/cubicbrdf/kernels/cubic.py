@@ -1,0 +1,56 @@
+r"""Compiled cubic of the paper, both forms (see :mod:`cubicbrdf.lobes.cubic`).
+
+- stable: :math:`x (1 + t (H_1 + t H_2))`, :math:`t = (1 - x)\,s^{-1}`
+- monomial: :math:`x (c + x (b + a x))`
+
+A subtraction and three multiply-add pairs per value, no library call.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..coefficients import cubic_coefficients, cubic_stable_coefficients
+from ._common import JIT, at, clamp, launch
+
+
+@njit(inline="always")
+def stable_piece(x, inv_s, h1, h2):
+    """The stable cubic at a clamped x (also inlined by the combined kernel)."""
+    one = type(x)(1)
+    t = (one - x) * inv_s
+    return x * (one + t * (h1 + t * h2))
+
+
+@njit(inline="always")
+def monomial_piece(x, a, b, c):
+    """The paper's Horner form at a clamped x."""
+    return x * (c + x * (b + x * a))
+
+
+@njit(**JIT)
+def stable_kernel(x, out, serial, inv_s, h1, h2):
+    if serial:
+        for i in range(x.size):
+            out[i] = stable_piece(clamp(x[i]), at(inv_s, i), at(h1, i), at(h2, i))
+    else:
+        for i in prange(x.size):
+            out[i] = stable_piece(clamp(x[i]), at(inv_s, i), at(h1, i), at(h2, i))
+
+
+@njit(**JIT)
+def monomial_kernel(x, out, serial, a, b, c):
+    if serial:
+        for i in range(x.size):
+            out[i] = monomial_piece(clamp(x[i]), at(a, i), at(b, i), at(c, i))
+    else:
+        for i in prange(x.size):
+            out[i] = monomial_piece(clamp(x[i]), at(a, i), at(b, i), at(c, i))
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    if form == "monomial":
+        a, b, c, _ = cubic_coefficients(n)
+        return launch(x, n, monomial_kernel, (a, b, c))
+    return launch(x, n, stable_kernel, cubic_stable_coefficients(n))

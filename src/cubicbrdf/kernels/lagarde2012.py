@@ -1,0 +1,28 @@
+r"""Compiled spherical-Gaussian lobe :math:`e^{-n(1 - x)}` (see :mod:`cubicbrdf.lobes.lagarde2012`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ._common import JIT, at, clamp, launch
+
+
+@njit(inline="always")
+def _sg(x, minus_n):
+    return np.exp(minus_n * (type(x)(1) - x))
+
+
+@njit(**JIT)
+def kernel(x, out, serial, minus_n):
+    if serial:
+        for i in range(x.size):
+            out[i] = _sg(clamp(x[i]), at(minus_n, i))
+    else:
+        for i in prange(x.size):
+            out[i] = _sg(clamp(x[i]), at(minus_n, i))
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    # -n is exact, so (-n) * (1 - x) rounds like the numpy backend's -n * (1 - x).
+    return launch(x, n, kernel, (-n,), parallel_min=1 << 18)  # exp: ~3 ns a value

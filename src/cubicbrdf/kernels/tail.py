@@ -1,0 +1,54 @@
+r"""Compiled rational tail of the paper, both forms (see :mod:`cubicbrdf.lobes.tail`).
+
+- stable: :math:`x / (\alpha + \beta (1 - x))`
+- monomial: :math:`x / (A - B x)`
+
+One division per value, vectorised (the kernels use numba's numpy error
+model, so there is no zero check per element).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..coefficients import tail_coefficients, tail_stable_coefficients
+from ._common import JIT, at, clamp, launch
+
+
+@njit(inline="always")
+def stable_piece(x, alpha, beta):
+    """The stable tail at a clamped x (also inlined by the combined kernel)."""
+    return x / (alpha + beta * (type(x)(1) - x))
+
+
+@njit(inline="always")
+def monomial_piece(x, A, B):
+    """The paper's tail as written, at a clamped x."""
+    return x / (A - B * x)
+
+
+@njit(**JIT)
+def stable_kernel(x, out, serial, alpha, beta):
+    if serial:
+        for i in range(x.size):
+            out[i] = stable_piece(clamp(x[i]), at(alpha, i), at(beta, i))
+    else:
+        for i in prange(x.size):
+            out[i] = stable_piece(clamp(x[i]), at(alpha, i), at(beta, i))
+
+
+@njit(**JIT)
+def monomial_kernel(x, out, serial, A, B):
+    if serial:
+        for i in range(x.size):
+            out[i] = monomial_piece(clamp(x[i]), at(A, i), at(B, i))
+    else:
+        for i in prange(x.size):
+            out[i] = monomial_piece(clamp(x[i]), at(A, i), at(B, i))
+
+
+def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    if form == "monomial":
+        return launch(x, n, monomial_kernel, tail_coefficients(n))
+    return launch(x, n, stable_kernel, tail_stable_coefficients(n))

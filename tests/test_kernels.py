@@ -1,0 +1,325 @@
+"""The compiled CPU backend: agreement with numpy, shapes, dtypes, the backend switch, lazy import.
+
+No timings here (machines are noisy): speed is measured by the benchmark.
+Compilation is cached on disk, so only the first run on a machine pays it.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import cubicbrdf
+from cubicbrdf import LOBE_METHODS, kernels, lobe, lobe_derivative, split_point
+
+pytest.importorskip("numba")
+from cubicbrdf.kernels import _common  # noqa: E402  (needs numba)
+
+# Every model and form once (presets of power_k share its kernel: one of them is enough).
+CASES = [
+    ("exact", {}), ("schlick", {}), ("power_k", {}), ("power_k8", {}), ("sg", {}),
+    ("cubic", {"form": "stable"}), ("cubic", {"form": "monomial"}),
+    ("tail", {"form": "stable"}), ("tail", {"form": "monomial"}),
+    ("combined", {"form": "stable"}), ("combined", {"form": "monomial"}),
+]
+IDS = [f"{m}-{o['form']}" if o else m for m, o in CASES]
+DTYPES = [np.float32, np.float64]
+
+# Largest |numba - numpy| allowed in float32. The rational lobes do the same
+# operations in the same order (they agree bit for bit, a stronger result than
+# asserted); exact and sg differ by an ulp of pow/exp. power-k amplifies one
+# ulp of numpy's SIMD arcsin/cos by the scale sqrt(n/k) and by k: ~5e-7, the
+# model's own float32 conditioning (numpy's float32 vs float64: < 1e-6 too).
+F32_TOL = {"power_k": 1e-6, "power_k8": 1e-6}
+F32_STABLE_TOL = 2e-7
+
+
+def _f32_tol(method):
+    return F32_TOL.get(method, F32_STABLE_TOL)
+
+
+def _assert_close(got, want, method, dtype):
+    assert got.dtype == want.dtype == dtype
+    assert got.shape == want.shape
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    ok = ~np.isnan(want)
+    diff = np.abs(got[ok].astype(np.float64) - want[ok].astype(np.float64))
+    if dtype == np.float32:
+        assert diff.max(initial=0.0) <= _f32_tol(method), (method, float(diff.max()))
+    else:  # a few ulp of a value <= 1 (power-k near its cut-off: an absolute few ulp)
+        assert np.all(diff <= 1e-15 * np.abs(want[ok]) + 2e-15), (method, float(diff.max()))
+
+
+def _grid(n, dtype):
+    """x in [0, 1], dense around the split point q and near 1 (as in test_lobes)."""
+    q = float(split_point(n))
+    parts = [
+        np.linspace(0, 1, 2049),
+        np.linspace(max(0, q - 2e-4), min(1, q + 2e-4), 401),
+        1 - np.geomspace(1e-7, 1e-1, 200),
+    ]
+    return np.clip(np.concatenate(parts), 0, 1).astype(dtype)
+
+
+GRID_N = np.unique(np.concatenate([np.arange(1, 33), np.geomspace(1, 10_000, 40), [256.0, 10_000.0]]))
+
+
+# ---------------------------------------------------------------- agreement with numpy
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+def test_agrees_with_numpy_over_grids_and_n_up_to_10000(method, options, dtype):
+    # Each column is the grid of its own n: x (G, K) against n (K,) runs the
+    # broadcast (array-n) kernel over every n at once.
+    x = np.stack([_grid(n, dtype) for n in GRID_N], axis=1)
+    got = lobe(x, GRID_N, method, backend="numba", **options)
+    _assert_close(got, lobe(x, GRID_N, method, backend="numpy", **options), method, dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("n", [1.0, 2.5, 25.0, 1000.0, 10_000.0])
+def test_scalar_n_fast_path_agrees_with_numpy(method, options, dtype, n):
+    x = _grid(n, dtype)
+    got = lobe(x, n, method, backend="numba", **options)
+    _assert_close(got, lobe(x, n, method, backend="numpy", **options), method, dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+def test_parallel_loop_agrees_with_serial_loop(method, options, dtype, rng):
+    # 2^21 values take the threaded loop of every kernel, slices of 2^13 the serial one.
+    assert _common.PARALLEL_MIN_SIZE <= 1 << 21
+    x = rng.uniform(-0.1, 1.1, (1 << 21) + 3).astype(dtype)
+    x[::97] = np.nan
+    big = lobe(x, 25.0, method, backend="numba", **options)
+    small = np.concatenate([lobe(x[i:i + 8192], 25.0, method, backend="numba", **options)
+                            for i in range(0, x.size, 8192)])
+    assert np.array_equal(big, small, equal_nan=True)
+    _assert_close(big, lobe(x, 25.0, method, backend="numpy", **options), method, dtype)
+
+
+@pytest.mark.parametrize("method", ["cubic", "tail", "combined"])
+def test_stable_forms_in_float32_stay_within_1e6_of_float64(method):
+    for n in (1.0, 25.0, 256.0, 10_000.0):
+        x32 = _grid(n, np.float32)
+        x64 = x32.astype(np.float64)
+        if method == "cubic":
+            keep = x64**n >= 0.5
+            x32, x64 = x32[keep], x64[keep]
+        err = np.abs(lobe(x32, n, method, backend="numba").astype(np.float64)
+                     - lobe(x64, n, method, backend="numba"))
+        assert err.max() <= 1e-6, (method, n, float(err.max()))
+
+
+@pytest.mark.parametrize("method", [m for m in sorted(LOBE_METHODS) if LOBE_METHODS[m].exact_at_one])
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_n_one_gives_exactly_x(method, dtype):
+    x = np.linspace(0.5 if method == "cubic" else 0, 1, 4097).astype(dtype)
+    assert np.array_equal(lobe(x, 1.0, method, backend="numba"), x)
+
+
+# ---------------------------------------------------------------- shapes, dtypes, clamping
+@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+def test_shapes_and_scalars_match_numpy(method, options):
+    def both(x, n):
+        got = lobe(x, n, method, backend="numba", **options)
+        want = lobe(x, n, method, backend="numpy", **options)
+        assert type(got) is type(want) and np.shape(got) == np.shape(want)
+        assert np.asarray(got).dtype == np.asarray(want).dtype
+        _assert_close(np.asarray(got), np.asarray(want), method, np.asarray(want).dtype.type)
+        return got
+
+    assert isinstance(both(0.9, 10), np.float64)  # Python scalars -> numpy scalar
+    assert isinstance(both(np.float32(0.9), 10), np.float32)
+    assert both(np.array(0.9, np.float32), np.array(10.0)).dtype == np.float32  # 0-d
+    assert both(np.array(0.9), np.array([1.0, 10.0])).shape == (2,)  # 0-d x, array n
+    assert both([0, 1], 10).dtype == np.float64  # integers -> float64
+    x = np.linspace(-0.2, 1.2, 24).reshape(2, 3, 4)
+    both(x, 25.0)  # n-d, scalar n
+    both(x.reshape(2, 3, 4, 1), np.array([1.0, 5.0, 25.0, 256.0, 10_000.0]))  # broadcasting n
+    both(x, np.full((3, 1), 7.0))
+    both(x.astype(np.float32)[:, ::2, ::-1], 25.0)  # non-contiguous
+    both(np.asfortranarray(x), 25.0)
+    assert both(np.empty((0, 3)), 5.0).shape == (0, 3)
+    assert both(np.empty((0, 3)), np.array([5.0, 6.0, 7.0])).shape == (0, 3)
+
+
+def test_read_only_input():
+    x = np.linspace(0, 1, 101)
+    x.flags.writeable = False
+    assert np.array_equal(lobe(x, 25.0, backend="numba"), lobe(x, 25.0, backend="numpy"))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+def test_x_is_clamped_and_nan_propagates(method, options, dtype):
+    x = np.array([-0.5, 1.5, np.nan, -np.inf, np.inf, -0.0, 0.0, 1.0], dtype)
+    got = lobe(x, 25.0, method, backend="numba", **options)
+    assert np.isnan(got[2]) and not np.isnan(np.delete(got, 2)).any()
+    assert got[0] == got[3] == lobe(dtype(0), 25.0, method, backend="numba", **options)
+    assert got[1] == got[4] == lobe(dtype(1), 25.0, method, backend="numba", **options)
+    _assert_close(got, lobe(x, 25.0, method, backend="numpy", **options), method, dtype)
+
+
+def test_float16_and_other_dtypes_are_numpy_only():
+    x = np.linspace(0, 1, 2 * kernels.AUTO_MIN_SIZE).astype(np.float16)
+    assert lobe(x, 25.0).dtype == np.float16  # "auto" falls back to numpy
+    with pytest.raises(TypeError, match="'numba' evaluates float32 and float64, got x of dtype float16"):
+        lobe(x, 25.0, backend="numba")
+
+
+def test_bad_arguments_give_the_numpy_backend_errors():
+    with pytest.raises(ValueError, match=r"^n must be a finite real number >= 1, got 0.5"):
+        lobe(np.zeros(3), 0.5, backend="numba")
+    with pytest.raises(TypeError, match=r"^x must be a real number"):
+        lobe("0.5", 5, backend="numba")
+    with pytest.raises(TypeError, match="unexpected keyword option"):
+        lobe(0.5, 5, "exact", backend="numba", k=2)
+
+
+# ---------------------------------------------------------------- coefficients are runtime values
+def test_one_compiled_kernel_serves_every_n():
+    # The coefficients are arguments, not literals: new n values compile nothing.
+    kernel = kernels.load("combined").stable_kernel
+    x = np.linspace(0, 1, 64, dtype=np.float32)
+    lobe(x, 3.0, backend="numba")
+    before = len(kernel.signatures)
+    for n in (1.0, 7.5, 25.0, 999.0):
+        lobe(x, n, backend="numba")
+    assert len(kernel.signatures) == before
+
+
+# ---------------------------------------------------------------- the backend switch
+def test_unknown_backend_lists_the_valid_ones():
+    with pytest.raises(ValueError, match=r"unknown backend 'cuda'; valid backends: 'auto', 'numpy', 'numba'"):
+        lobe(0.5, 5, backend="cuda")
+    with pytest.raises(ValueError, match=r"unknown backend 'gpu'"):
+        lobe_derivative(0.5, 5, backend="gpu")
+    with pytest.raises(TypeError, match="backend must be a string"):
+        lobe(0.5, 5, backend=None)
+    assert lobe(0.5, 5, backend=" NumBa ") == lobe(0.5, 5, backend="numba")
+
+
+def test_derivatives_run_on_numpy():
+    x = np.linspace(0, 1, 2 * kernels.AUTO_MIN_SIZE)
+    assert np.array_equal(lobe_derivative(x, 25.0), lobe_derivative(x, 25.0, backend="numpy"))
+    with pytest.raises(ValueError, match="no derivative kernels.*'auto', 'numpy'"):
+        lobe_derivative(x, 25.0, backend="numba")
+
+
+@pytest.fixture
+def loads(monkeypatch):
+    """Record every kernel module that the dispatcher loads."""
+    seen = []
+    real = kernels.load
+
+    def spy(name):
+        seen.append(name)
+        return real(name)
+
+    monkeypatch.setattr(kernels, "load", spy)
+    return seen
+
+
+def test_auto_uses_numpy_for_small_and_kernels_for_large_input(loads):
+    small = np.linspace(0, 1, kernels.AUTO_MIN_SIZE - 1, dtype=np.float32)
+    large = np.linspace(0, 1, kernels.AUTO_MIN_SIZE, dtype=np.float32)
+    lobe(small, 25.0)
+    lobe(small[:, None], np.full(1, 25.0))
+    assert loads == []
+    lobe(large, 25.0)
+    lobe(small[:1], np.full(kernels.AUTO_MIN_SIZE, 25.0), method="tail")  # large through n
+    lobe(small[:512, None], np.full(128, 25.0), method="sg")  # large only once broadcast
+    lobe(large, 25.0, method="power_k2")
+    assert loads == ["combined", "tail", "lagarde2012", "power_k"]
+    assert lobe(large, 25.0, backend="numpy").dtype == np.float32 and len(loads) == 4
+
+
+def test_auto_without_numba_uses_numpy(monkeypatch, loads):
+    monkeypatch.setitem(kernels._numba_state, "available", False)
+    x = np.linspace(0, 1, kernels.AUTO_MIN_SIZE)
+    assert np.array_equal(lobe(x, 25.0), lobe(x, 25.0, backend="numpy"))
+    assert loads == []
+    with pytest.raises(ImportError, match="backend 'numba' needs the numba package"):
+        lobe(x, 25.0, backend="numba")
+
+
+def test_a_model_without_kernel_runs_on_numpy_under_auto():
+    from dataclasses import replace
+
+    from cubicbrdf import lobes
+
+    model = replace(LOBE_METHODS["exact"], kernel=None)
+    x = np.zeros(kernels.AUTO_MIN_SIZE)
+    assert lobes._kernel_for(model, "auto", x, np.asarray(25.0)) is None
+    with pytest.raises(ValueError, match="method 'exact' has no compiled kernel; use backend='numpy'"):
+        lobes._kernel_for(model, "numba", x, np.asarray(25.0))
+
+
+def test_models_name_their_kernel_modules():
+    for name in ("exact", "schlick", "power_k", "power_k2", "power_k4", "power_k8", "sg", "cubic",
+                 "tail", "combined"):
+        assert LOBE_METHODS[name].kernel is not None, name
+    for name, model in LOBE_METHODS.items():
+        if model.kernel is not None:
+            assert callable(kernels.load(model.kernel)._value), name
+
+
+def test_threads_sets_and_restores_the_thread_count():
+    x = np.random.default_rng(1).random(1 << 17).astype(np.float32)
+    before = kernels.num_threads()
+    with kernels.threads(1) as used:
+        assert used == 1 and kernels.num_threads() == 1
+        one = lobe(x, 25.0, backend="numba")
+    assert kernels.num_threads() == before
+    with kernels.threads(None):
+        assert np.array_equal(lobe(x, 25.0, backend="numba"), one)
+
+
+def test_importing_cubicbrdf_does_not_import_numba():
+    code = (
+        "import sys, numpy as np, cubicbrdf\n"
+        "assert 'numba' not in sys.modules, 'import'\n"
+        "cubicbrdf.lobe(np.linspace(0, 1, 100), 25.0)\n"
+        "assert 'numba' not in sys.modules, 'small auto call'\n"
+        "assert cubicbrdf.kernels.available()\n"
+        "assert 'numba' not in sys.modules, 'available()'\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_library_leaves_the_environment_alone():
+    # OMP_WAIT_POLICY=PASSIVE is the CLI's (cubicbrdf bench) choice, not the library's
+    code = (
+        "import os, numpy as np, cubicbrdf\n"
+        "cubicbrdf.lobe(np.linspace(0, 1, 1 << 17), 25.0, backend='numba')\n"
+        "print(os.environ.get('OMP_WAIT_POLICY', 'unset'))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert run.stdout.strip() == "unset"
+
+
+def test_fork_children_of_a_threaded_process_still_work():
+    # GNU OpenMP kills a fork child that reuses its parent's pool; the kernels
+    # run serial loops there instead.
+    code = (
+        "import multiprocessing as mp, numpy as np, cubicbrdf\n"
+        "x = np.linspace(0, 1, 1 << 17, dtype=np.float32)\n"
+        "def f(_):\n"  # exact takes the threaded loop from 2^15 values
+        "    return float(cubicbrdf.lobe(x, 25.0, 'exact', backend='numba').sum())\n"
+        "if __name__ == '__main__':\n"
+        "    want = f(0)\n"
+        "    with mp.get_context('fork').Pool(2) as pool:\n"
+        "        assert pool.map(f, range(2)) == [want, want]\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_kernels_are_exposed_on_the_package():
+    assert cubicbrdf.kernels is kernels
+    assert kernels.BACKENDS == ("auto", "numpy", "numba")
