@@ -36,7 +36,7 @@ import numpy as np
 from ._checks import check_positive_int
 from .lobes import LOBE_METHODS, lobe
 
-__all__ = ["BenchConfig", "bench_cpu", "bench_gl", "machine_info", "median_time"]
+__all__ = ["BenchConfig", "bench_cpu", "bench_frame", "bench_gl", "frame_cosines", "frame_scene", "machine_info", "median_time"]
 
 
 @dataclass(frozen=True)
@@ -202,7 +202,9 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
     to_light = rng.normal(size=(lights, 3))
     to_light[:, 2] = np.abs(to_light[:, 2]) * 2
     to_light /= np.linalg.norm(to_light, axis=1, keepdims=True)
-    fbo = ctx.simple_framebuffer((width, height), components=4, dtype="f4")
+    colour = ctx.texture((width, height), 4, dtype="f4")
+    fbo = ctx.framebuffer(color_attachments=[colour])  # no depth buffer: nothing can be rejected
+    ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)  # state a renderer may have left on
     programs = []
 
     def run(source: str, uniforms: dict[str, Any]) -> float:
@@ -248,6 +250,72 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
                     out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
         return out
     finally:
+        ctx.detect_framebuffer(0).use()
         for prog in programs:
             prog.release()
         fbo.release()
+        colour.release()
+
+
+# ----------------------------------------------------------------------------- frames
+def _ring_of_lights(count: int) -> tuple[Any, ...]:
+    """``count`` lights around and above the default scene, total intensity ~1.2 (timing only)."""
+    from .render.scene import Light
+
+    lights = []
+    for i in range(count):
+        angle = 2 * np.pi * (i + 0.5) / count
+        height = 3.0 + 2.0 * ((i * 0.618) % 1.0)
+        kind = "point" if i % 2 == 0 else "directional"
+        vec = (4.0 * np.cos(angle), height, 4.0 * np.sin(angle) + 2.0)
+        lights.append(Light(kind, vec, (1.0, 1.0, 1.0), 1.2 / count))
+    return tuple(lights)
+
+
+def frame_scene(method: str, lights: int, n: float | None = None) -> Any:
+    """The default scene with every object on ``method`` and ``lights`` lights."""
+    from dataclasses import replace
+
+    from .render.scene import builtin_scene
+
+    scene = builtin_scene("default").with_overrides(model=method, n=n)
+    return replace(scene, lights=_ring_of_lights(lights))
+
+
+def frame_cosines(renderer: Any, size: tuple[int, int], count: int) -> np.ndarray:
+    """N.H of a rendered frame of the default scene, ``count`` float32 values (tiled).
+
+    Rendered with the ``exact`` lobe at n = 1 (so the lobe is x itself),
+    k_s = 1 and no ambient or diffuse term, one white light of intensity 1:
+    the linear image is then N.H per pixel. Pixels where the light or the
+    viewer is below the surface (no highlight at all) are left out.
+    """
+    from dataclasses import replace
+
+    from .render.scene import Light, Material, builtin_scene
+
+    scene = builtin_scene("default")
+    probe = Material(model="exact", n=1.0, k_a=0.0, k_d=0.0, k_s=1.0, specular_color=(1.0, 1.0, 1.0))
+    objects = tuple(replace(obj, material=probe) for obj in scene.objects)
+    light = scene.lights[0]
+    scene = replace(scene, objects=objects, lights=(Light(light.kind, light.vector, (1.0, 1.0, 1.0), 1.0),),
+                    ambient=(0.0, 0.0, 0.0))
+    result = renderer.render(scene, *size)
+    x = result.linear[..., 0][(result.alpha >= 1.0) & (result.linear[..., 0] > 0)]
+    x = np.clip(x.astype(np.float32), 0, 1)
+    if x.size == 0:
+        raise RuntimeError("the probe frame has no lit pixels")
+    return np.resize(x, count)
+
+
+def bench_frame(renderer: Any, config: BenchConfig, reps: int | None = None) -> dict[str, dict[str, float]]:
+    """Frame time (ms, median after a warm-up frame, read-back included) per model and light count."""
+    width, height = config.frame_size
+    reps = reps or max(1, min(config.reps, 3))
+    out: dict[str, dict[str, float]] = {}
+    for method in config.methods:
+        out[method] = {}
+        for lights in config.frame_lights:
+            scene = frame_scene(method, lights, config.n)
+            out[method][str(lights)] = median_time(lambda: renderer.render(scene, width, height), reps, warmup=1) * 1e3
+    return out

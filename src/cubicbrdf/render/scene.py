@@ -72,7 +72,7 @@ __all__ = [
     "scene_from_mapping",
 ]
 
-MAX_LIGHTS = 8
+MAX_LIGHTS = 64
 MAX_SIZE = 16384  # GL_MAX_RENDERBUFFER_SIZE of llvmpipe and most GPUs
 LIGHT_KINDS = ("point", "directional")
 SCENES = ("default", "spheres")

@@ -1,0 +1,136 @@
+"""``cubicbrdf bench``: measure every lobe on every backend (docs/performance.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+PARTS = ("cpu", "gl", "frame")
+
+
+def _fmt_rate(v: float | None) -> str:
+    return f"{v / 1e9:8.3f}" if v else "       -"
+
+
+def _cpu_table(title: str, cpu: dict[str, Any]) -> list[str]:
+    power, copy = cpu["np.power"], cpu["copy"]
+    exact_numba = cpu.get("exact", {}).get("numba_1thread")
+    lines = [f"cpu, {title} (Gvalues/s; np.power {power / 1e9:.3f}, copy {copy / 1e9:.3f})",
+             f"{'model':10s} {'numpy':>8s} {'numba':>8s} {'numba 1t':>8s} {'auto':>8s}  auto/np.power  copy/auto  vs exact (numba 1t)"]
+    for model, row in cpu.items():
+        if not isinstance(row, dict):
+            continue
+        ratio_exact = row.get("numba_1thread", 0) / exact_numba if exact_numba and row.get("numba_1thread") else float("nan")
+        lines.append(f"{model:10s} {_fmt_rate(row.get('numpy'))} {_fmt_rate(row.get('numba'))} "
+                     f"{_fmt_rate(row.get('numba_1thread'))} {_fmt_rate(row.get('auto'))}  "
+                     f"{row['auto'] / power:13.1f}  {copy / row['auto']:9.2f}  {ratio_exact:10.1f}")
+    return lines
+
+
+def _report(doc: dict[str, Any]) -> str:
+    lines = [f"machine: {doc['machine']['cpu']}, {doc['machine']['cores']} cores"
+             + (f", GL {doc['machine']['gl']['renderer']}" if "gl" in doc["machine"] else "")]
+    if "cpu" in doc:
+        lines += ["", *_cpu_table("x uniform in [0, 1]", doc["cpu"])]
+    if "cpu_frame_x" in doc:
+        lines += ["", *_cpu_table("x = N.H of a rendered frame", doc["cpu_frame_x"])]
+    if "gl" in doc:
+        gl = doc["gl"]
+        lines += ["", f"gl: marginal ms per frame over a baseline of {gl['baseline_ms']:.2f} ms "
+                      f"({gl['evaluations']:,} lobe evaluations a frame)",
+                  f"{'model':10s} {'load ms':>8s} {'x pow':>6s} {'uniform ms':>10s} {'x pow':>6s}"]
+        for model, row in gl.items():
+            if isinstance(row, dict):
+                lines.append(f"{model:10s} {row.get('marginal_ms', float('nan')):8.2f} {row.get('ratio_to_pow', float('nan')):6.2f} "
+                             f"{row.get('uniform_marginal_ms', float('nan')):10.2f} {row.get('uniform_ratio_to_pow', float('nan')):6.2f}")
+    if "frame" in doc:
+        counts = list(next(iter(doc["frame"].values())))
+        lines += ["", f"frame: default scene {doc['frame_size'][0]}x{doc['frame_size'][1]}, ms a frame (read-back included)",
+                  f"{'model':10s} " + " ".join(f"{c + ' lights':>10s}" for c in counts)]
+        for model, row in doc["frame"].items():
+            lines.append(f"{model:10s} " + " ".join(f"{row[c]:10.1f}" for c in counts))
+    return "\n".join(lines)
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    # Idle OpenMP workers spin by default; on a shared machine that makes
+    # every parallel region wait for descheduled spinners (docs/performance.md).
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    from ..bench import BenchConfig, bench_cpu, bench_frame, bench_gl, frame_cosines, machine_info
+
+    parts = PARTS if args.only is None else tuple(p.strip() for p in args.only.split(","))
+    unknown = [p for p in parts if p not in PARTS]
+    if unknown:
+        raise ValueError(f"--only takes {', '.join(PARTS)}, got {', '.join(unknown)}")
+    config = BenchConfig.quick(args.size) if args.quick else BenchConfig(size=args.size or 2**22)
+    doc: dict[str, Any] = {}
+    renderer = None
+    if "gl" in parts or "frame" in parts or "cpu" in parts:
+        from ..render.context import GLUnavailableError
+        from ..render.gl import Renderer
+
+        try:
+            renderer = Renderer()
+        except GLUnavailableError as exc:
+            print(f"cubicbrdf bench: no GL ({exc}); skipping gl, frame and the frame distribution", file=sys.stderr)
+    try:
+        gl_info = renderer.device if renderer is not None else None
+        doc["machine"] = machine_info(gl_info)
+        doc["n"] = config.n
+        doc["size"] = config.size
+        if "cpu" in parts:
+            rng = np.random.default_rng(2023)
+            print("bench: cpu, x uniform ...", file=sys.stderr)
+            doc["cpu"] = bench_cpu(rng.random(config.size, dtype=np.float32), config)
+            if renderer is not None:
+                print("bench: cpu, x from a frame ...", file=sys.stderr)
+                doc["cpu_frame_x"] = bench_cpu(frame_cosines(renderer, (640, 360), config.size), config)
+        if "gl" in parts and renderer is not None:
+            print("bench: gl ...", file=sys.stderr)
+            doc["gl"] = bench_gl(renderer.ctx, config)
+            doc["gl_size"] = list(config.gl_size)
+            doc["gl_lights"] = config.gl_lights
+        if "frame" in parts and renderer is not None:
+            print("bench: frame ...", file=sys.stderr)
+            doc["frame"] = bench_frame(renderer, config)
+            doc["frame_size"] = list(config.frame_size)
+    finally:
+        if renderer is not None:
+            renderer.release()
+    print(_report(doc))
+    if args.json:
+        path = Path(args.json)
+        tmp = path.with_name(path.name + ".part")
+        try:
+            tmp.write_text(json.dumps(doc, indent=1) + "\n")
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
+        print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _size(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid size: {text!r}") from None
+    if not 1 <= value <= 2**28:
+        raise argparse.ArgumentTypeError(f"--size must be in [1, 2**28], got {value}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``bench`` subcommand."""
+    p = sub.add_parser("bench", help="measure every lobe on every backend (cpu, gl, frame)")
+    p.add_argument("--quick", action="store_true", help="a short run (well under a minute)")
+    p.add_argument("--size", type=_size, default=None, help="float32 values for the cpu part (default 2**22; quick 2**20)")
+    p.add_argument("--json", default=None, metavar="FILE", help="write the results as JSON")
+    p.add_argument("--only", default=None, metavar="PARTS", help=f"comma-separated subset of {', '.join(PARTS)}")
+    p.set_defaults(func=_cmd_bench)

@@ -1,0 +1,66 @@
+"""The benchmark harness: a smoke run of ``bench --quick`` on a tiny size and its JSON schema.
+
+Speed itself is never asserted here (shared, noisy machines): docs/performance.md
+reports the measured figures.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from cubicbrdf import LOBE_METHODS
+from cubicbrdf.bench import BenchConfig, frame_cosines, frame_scene, median_time
+from cubicbrdf.cli import main
+
+
+def test_bench_quick_smoke(tmp_path, capsys, gl_context):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--quick", "--size", "4096", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert {"machine", "cpu", "cpu_frame_x", "gl", "frame"} <= set(doc)
+    assert {"cpu", "cores", "numpy"} <= set(doc["machine"]) and "renderer" in doc["machine"]["gl"]
+    for part in ("cpu", "cpu_frame_x"):
+        assert doc[part]["np.power"] > 0 and doc[part]["copy"] > 0
+        for method in LOBE_METHODS:
+            assert {"numpy", "numba", "numba_1thread", "auto"} <= set(doc[part][method])
+            assert all(v > 0 for v in doc[part][method].values())
+    for method in LOBE_METHODS:
+        assert np.isfinite(doc["gl"][method]["marginal_ms"])
+        assert np.isfinite(doc["gl"][method]["uniform_marginal_ms"])
+        assert set(doc["frame"][method]) == {"1", "16"} and all(v > 0 for v in doc["frame"][method].values())
+    text = capsys.readouterr().out
+    assert "auto/np.power" in text and "marginal" in text and "lights" in text
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_bench_rejects_bad_arguments(capsys):
+    assert main(["bench", "--size", "0"]) == 2
+    assert "--size must be in [1, 2**28], got 0" in capsys.readouterr().err
+    assert main(["bench", "--quick", "--only", "gpu"]) == 2
+    assert "--only takes cpu, gl, frame, got gpu" in capsys.readouterr().err
+
+
+def test_config_validation():
+    with pytest.raises(ValueError, match="reps must be >= 1"):
+        BenchConfig(reps=0)
+    assert BenchConfig.quick().size == 2**20
+
+
+def test_frame_inputs_are_cosines_of_a_real_frame(gl_context):
+    from cubicbrdf.render.gl import Renderer
+
+    with Renderer(gl_context) as renderer:
+        x = frame_cosines(renderer, (160, 90), 10_000)
+    assert x.dtype == np.float32 and x.shape == (10_000,)
+    assert 0 < x.min() and x.max() <= 1 and 0.1 < float(np.median(x)) < 0.95
+    scene = frame_scene("combined", 16)
+    assert len(scene.lights) == 16 and {o.material.model for o in scene.objects} == {"combined"}
+
+
+def test_median_time_takes_the_median():
+    calls = []
+    assert median_time(lambda: calls.append(1), reps=5, warmup=2) >= 0
+    assert len(calls) == 7
