@@ -19,7 +19,8 @@ function                                    figure
 :func:`plot_error_vs_angle`                 error against the angle for several n
 :func:`plot_attenuation_relative_error`     relative error in the attenuation zone, log axes
 :func:`plot_float16_error_vs_n`             float16 rounding error against n
-==========================================  ===================================================
+:func:`plot_throughput`                     benchmark: CPU throughput per model and backend
+:func:`plot_frame_times`                    benchmark: frame time against the number of lights
 
 :func:`write_figures` writes them all (PNG and SVG) for ``cubicbrdf analyze --figures``.
 
@@ -58,6 +59,8 @@ __all__ = [
     "plot_cubic_vs_exact",
     "plot_error_vs_angle",
     "plot_float16_error_vs_n",
+    "plot_frame_times",
+    "plot_throughput",
     "plot_schlick_phong_lobes",
     "plot_whole_lobe_error_vs_n",
     "write_figures",
@@ -66,7 +69,7 @@ __all__ = [
 COLOURS = {
     "exact": "black", "combined": "tab:blue", "cubic": "tab:orange", "tail": "tab:green",
     "schlick": "tab:red", "sg": "tab:purple", "power_k2": "tab:brown", "power_k4": "tab:pink",
-    "power_k8": "tab:olive", "combined_monomial": "tab:cyan",
+    "power_k8": "tab:olive", "combined_monomial": "tab:cyan", "rational4": "tab:gray",
 }
 """One colour per model, the same in every figure."""
 
@@ -74,7 +77,7 @@ FORMATS = ("png", "svg", "pdf")
 """File formats :func:`write_figures` accepts."""
 
 _RC = {"svg.fonttype": "none", "svg.hashsalt": "cubicbrdf"}
-_ERROR_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8")
+_ERROR_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8", "rational4")
 
 FigureAxes = tuple[Figure, Any]
 
@@ -565,3 +568,59 @@ def write_figures(report: AccuracyReport, directory: str | os.PathLike,
         _save(fig, paths)
         written.extend(paths)
     return written
+
+
+# ----------------------------------------------------------------------------- benchmark figures
+def plot_throughput(bench: dict, part: str = "cpu", filename: Any = None) -> FigureAxes:
+    """Bar chart of CPU throughput per model and backend, from ``cubicbrdf bench --json`` output.
+
+    Horizontal lines mark ``np.power`` (what users write today) and a plain
+    copy (the memory-bandwidth limit). Log scale: the models span 100x.
+
+    Examples
+    --------
+    >>> doc = {"cpu": {"np.power": 1e8, "copy": 3e9, "exact": {"numpy": 1e8, "numba": 2e8}}}
+    >>> fig, ax = plot_throughput(doc)
+    >>> ax.get_yscale()
+    'log'
+    """
+    data = bench[part]
+    models = [m for m, row in data.items() if isinstance(row, dict)]
+    backends = [b for b in ("numpy", "numba_1thread", "numba", "auto") if any(b in data[m] for m in models)]
+    fig, ax = _figure(size=(9.0, 4.6))
+    width = 0.8 / max(1, len(backends))
+    positions = np.arange(len(models))
+    for i, backend in enumerate(backends):
+        values = [data[m].get(backend, np.nan) / 1e9 for m in models]
+        ax.bar(positions + (i - (len(backends) - 1) / 2) * width, values, width, label=backend.replace("_", ", "))
+    ax.axhline(data["np.power"] / 1e9, color="black", linestyle="--", linewidth=1, label="np.power(x, n)")
+    ax.axhline(data["copy"] / 1e9, color="black", linestyle=":", linewidth=1, label="array copy")
+    ax.set_xticks(positions, models, rotation=30, ha="right")
+    ax.set_yscale("log")
+    _finish(ax, "CPU throughput, float32 (higher is better)", "lobe model",
+            "throughput (10^9 values / s, log)", fontsize="small", ncol=3)
+    _save(fig, filename)
+    return fig, ax
+
+
+def plot_frame_times(bench: dict, filename: Any = None) -> FigureAxes:
+    """Frame time of the default scene against the number of lights, one line per model.
+
+    Examples
+    --------
+    >>> doc = {"frame": {"exact": {"1": 150.0, "16": 400.0}}, "frame_size": [1920, 1080]}
+    >>> fig, ax = plot_frame_times(doc)
+    >>> ax.get_xscale()
+    'log'
+    """
+    fig, ax = _figure()
+    for model, row in bench["frame"].items():
+        lights = sorted(row, key=float)
+        ax.plot([float(k) for k in lights], [row[k] for k in lights], marker="o", label=_label(model),
+                color=COLOURS.get(model), linewidth=2.5 if model in ("exact", "combined", "rational4") else 1.0)
+    ax.set_xscale("log")
+    size = bench.get("frame_size", ["?", "?"])
+    _finish(ax, f"Default scene, {size[0]}x{size[1]}, 4x MSAA (lower is better)", "lights in the scene (log)",
+            "frame time (ms, read-back included)", fontsize="small", ncol=2)
+    _save(fig, filename)
+    return fig, ax
