@@ -287,3 +287,12 @@ def test_rational4_meets_the_issue_targets(n):
     assert err.max() <= 0.01
     epi = exact >= 0.5
     assert (err[epi] / exact[epi]).max() <= 0.006
+
+
+def test_rational4_coefficients_prove_monotonicity():
+    # a > 0, c > 0 and b^2 < 3ac make P'(t) = a + 2bt + 3ct^2 > 0 for every t
+    from cubicbrdf import rational4_coefficients
+
+    r = rational4_coefficients(np.geomspace(1.0000001, 1e6, 20000))
+    assert np.all(r.a > 0) and np.all(r.c > 0)
+    assert np.all(r.b**2 < 3 * r.a * r.c)
