@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from _reference import mp_reference, mp_split
+from _reference import mp_reference
 import cubicbrdf
 from cubicbrdf import LOBE_METHODS, lobe, lobe_derivative, split_point
 from cubicbrdf.lobes import (

@@ -431,18 +431,10 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 
 def _benchmark(backend: _Backend, scene, width: int, height: int, frames: int) -> dict[str, float]:
-    if backend.renderer is not None:
-        from ..render.gl import time_frames
+    from ..render.gl import time_frames
 
-        return time_frames(backend.renderer, scene, width, height, frames)
-    times = []
-    for _ in range(frames):
-        t0 = time.perf_counter()
-        backend.render(scene, width, height)
-        times.append((time.perf_counter() - t0) * 1e3)
-    rest = np.asarray(times[1:])
-    return {"first_ms": times[0], "median_ms": float(np.median(rest)), "min_ms": float(rest.min()),
-            "mean_ms": float(rest.mean()), "frames": frames}
+    # time_frames only calls .render(scene, width, height): the CPU backend times the same way
+    return time_frames(backend.renderer if backend.renderer is not None else backend, scene, width, height, frames)
 
 
 def _run(args: argparse.Namespace) -> int:

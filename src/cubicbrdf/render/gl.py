@@ -308,8 +308,11 @@ class Renderer:
         self.release()
 
 
-def time_frames(renderer: Renderer, scene: Scene, width: int, height: int, frames: int = 10) -> dict[str, float]:
+def time_frames(renderer: Any, scene: Scene, width: int, height: int, frames: int = 10) -> dict[str, float]:
     """Wall-clock time of ``frames`` renders including read-back, in milliseconds.
+
+    ``renderer`` is a :class:`Renderer` or anything else with
+    ``render(scene, width, height)`` (the CLI times the CPU backend with it).
 
     The first frame (which compiles shaders and uploads meshes) is reported
     apart from the rest. GL timer queries mean nothing on llvmpipe, so this
