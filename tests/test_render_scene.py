@@ -222,8 +222,8 @@ def test_light_and_scene_validation():
     with pytest.raises(ValueError, match="light direction must not be the zero vector"):
         Light("directional", (0, 0, 0))
     obj = SceneObject("ball", Sphere((0, 0, 0), 1))
-    with pytest.raises(ValueError, match=f"at most {MAX_LIGHTS} lights, got 9"):
-        Scene(Camera(), (Light("point", (0, 1, 0)),) * 9, (obj,))
+    with pytest.raises(ValueError, match=f"at most {MAX_LIGHTS} lights, got {MAX_LIGHTS + 1}"):
+        Scene(Camera(), (Light("point", (0, 1, 0)),) * (MAX_LIGHTS + 1), (obj,))
     with pytest.raises(ValueError, match="at least one object"):
         Scene(Camera(), (), ())
     with pytest.raises(ValueError, match="sphere radius must be finite and > 0"):
