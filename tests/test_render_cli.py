@@ -171,17 +171,34 @@ def test_bad_arguments(tmp_path, monkeypatch, capsys, argv, message):
     assert files(tmp_path) == []
 
 
-def test_exr_and_mp4_need_their_writers(tmp_path, monkeypatch, capsys):
+def test_missing_exr_and_mp4_writers_are_clear_errors(tmp_path, monkeypatch, capsys):
     from cubicbrdf.cli import render as cli_render
 
     monkeypatch.chdir(tmp_path)
-    if not cli_render._exr_writable():
-        assert main(["render", "--float-out", "f.exr"]) == 2
-        assert "no OpenEXR writer" in capsys.readouterr().err
-    if cli_render._mp4_backend() is None:
-        assert main(["render", "--frames", "2", "-o", "a.mp4"]) == 2
-        assert "MP4 needs imageio's ffmpeg plugin" in capsys.readouterr().err
+    monkeypatch.setattr(cli_render, "_exr_writable", lambda: False)
+    monkeypatch.setattr(cli_render, "_mp4_backend", lambda: None)
+    assert main(["render", "--float-out", "f.exr"]) == 2
+    assert "no OpenEXR writer" in capsys.readouterr().err
+    assert main(["render", "--frames", "2", "-o", "a.mp4"]) == 2
+    assert "MP4 needs imageio's ffmpeg plugin" in capsys.readouterr().err
     assert files(tmp_path) == []
+
+
+@pytest.mark.gl
+def test_turntable_mp4(gl, tmp_path, capsys):
+    # imageio-ffmpeg is a dependency: its wheel carries the ffmpeg binary
+    import imageio.v2 as iio2
+
+    out = tmp_path / "spin.mp4"
+    assert main(["render", "--scene", "spheres", "--models", "combined", "--size", "48x32", "--frames", "5",
+                 "-o", str(out)]) == 0
+    reader = iio2.get_reader(out)
+    try:
+        frames = [frame for frame in reader]
+    finally:
+        reader.close()
+    assert len(frames) == 5 and frames[0].shape == (32, 48, 3)
+    assert files(tmp_path) == ["spin.mp4"]
 
 
 def mesh_scene(tmp_path, mesh_name: str) -> str:
