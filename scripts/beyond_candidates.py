@@ -9,7 +9,7 @@ coefficients; the shipped rational4 (k = 4, d = 3) then replaces the per-n
 fit by closed forms in s (scripts/fit_rational4.py), and its own figures
 come from `cubicbrdf analyze`.
 
-Usage: .venv/bin/python scripts/beyond_candidates.py docs/figures/beyond_candidates.json  (~1 min)
+Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/beyond_candidates.py docs/figures/beyond_candidates.json  (~1 min)
 """
 
 from __future__ import annotations

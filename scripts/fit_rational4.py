@@ -12,7 +12,7 @@
 3. Print the 12 constants for cubicbrdf.coefficients.RATIONAL4_POLYNOMIALS
    and the worst envelope over 400 log-spaced n and every integer n <= 256.
 
-Usage: .venv/bin/python scripts/fit_rational4.py   (about 10 s)
+Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_rational4.py   (about 10 s)
 """
 
 from __future__ import annotations
