@@ -2,23 +2,17 @@
 
 from __future__ import annotations
 
-import os
 import shutil
 
 import numpy as np
 import pytest
 
+from _support import require as _require
+
 
 @pytest.fixture
 def rng():
     return np.random.default_rng(20231)
-
-
-def _require(what: str, reason: str):
-    """Skip outside CI; fail in CI (CI=true), so tests that need a system part never silently stop running."""
-    if os.environ.get("CI"):
-        pytest.fail(f"{what} is required in CI: {reason}")
-    pytest.skip(f"{what} unavailable: {reason}")
 
 
 @pytest.fixture(scope="session")

@@ -8,6 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from _support import require
 from cubicbrdf import lobe, split_point
 from cubicbrdf.cli import main
 from cubicbrdf.glsl import SHADER_LOBES, library_source, operation_counts, shader_lobe, shader_uniforms
@@ -243,7 +244,7 @@ def test_brdf_file_compiles_in_a_410_template(tool, tmp_path, model, stage):
 @pytest.mark.parametrize("model", ["combined", "all"])
 def test_brdf_file_matches_numpy_on_the_device(gl, evaluator, model):
     if gl.version_code < 410:
-        pytest.skip("needs OpenGL 4.1 for BRDF Explorer's #version 410 core")
+        require("OpenGL 4.1", f"BRDF Explorer's templates are #version 410 core; this context is {gl.version_code}")
     prog = evaluator.program(_brdf_wrapper(brdf_file(model), "frag", directions=True))
     theta = np.linspace(0, 1.55, 3001)
     beta = np.full_like(theta, 0.3)

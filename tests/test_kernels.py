@@ -16,7 +16,7 @@ import pytest
 import cubicbrdf
 from cubicbrdf import LOBE_METHODS, kernels, lobe, lobe_derivative, split_point
 
-pytest.importorskip("numba")
+import numba  # noqa: F401  (a hard dependency: a broken numba must fail, not skip)
 from cubicbrdf.kernels import _common  # noqa: E402  (needs numba)
 
 # Every model and form once (presets of power_k share its kernel: one of them is enough).

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import mpmath
 import numpy as np
 import pytest
@@ -296,3 +298,23 @@ def test_rational4_coefficients_prove_monotonicity():
     r = rational4_coefficients(np.geomspace(1.0000001, 1e6, 20000))
     assert np.all(r.a > 0) and np.all(r.c > 0)
     assert np.all(r.b**2 < 3 * r.a * r.c)
+
+
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize(
+    "backend, dtype, n",
+    [("numpy", np.float16, 7e4)]  # the compiled kernels take float32 and float64 only
+    + [(b, d, n) for b in ("numpy", "numba") for d, n in ((np.float32, 1e39), (np.float32, 1e300), (np.float64, 1e300))],
+)
+def test_exponents_too_large_for_the_dtype_saturate(method, dtype, n, backend):
+    # coefficients saturate at the dtype's largest value: no inf * 0 = NaN at x = 1, no overflow warning
+    x = np.array([0.0, 0.5, 1.0], dtype=dtype)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = lobe(x, n, method, backend=backend)
+    if method == "cubic":  # a lobe only on its zone, here x = 1 alone (outside it may overflow)
+        assert out[-1] == 1, out
+        return
+    assert not np.any(np.isnan(out)), out
+    if method != "tail":  # the tail alone is no lobe at x = 1
+        assert out[-1] == 1 and np.all(out[:2] <= 1e-3), out

@@ -30,6 +30,8 @@ __all__ = [
     "finish",
     "normalise_name",
     "prepare",
+    "to_dtype",
+    "to_dtype_as_written",
 ]
 
 
@@ -147,3 +149,30 @@ def finish(out: np.ndarray, scalar: bool) -> Any:
     """Return a numpy scalar for scalar input, the array otherwise."""
     out = np.asarray(out)
     return out[()] if scalar else out
+
+
+def to_dtype(value: Any, dtype: Any) -> np.ndarray:
+    """Cast float64 coefficients to the working dtype, saturating at its largest finite value.
+
+    A coefficient too large for the dtype (n = 1e5 in float16, 1e39 in
+    float32) would otherwise become inf, and inf * (1 - x) at x = 1 is NaN.
+    Saturated, it multiplies 0 to 0 and anything else to a value whose lobe
+    is 0, as the exact lobe is there.
+
+    Examples
+    --------
+    >>> float(to_dtype(1e39, np.float32)) == float(np.finfo(np.float32).max)
+    True
+    """
+    big = np.finfo(dtype).max
+    return np.clip(np.asarray(value, dtype=np.float64), -big, big).astype(dtype)
+
+
+def to_dtype_as_written(value: Any, dtype: Any) -> np.ndarray:
+    """Cast as a shader uniform would: a coefficient too large for the dtype becomes inf.
+
+    For the paper's monomial forms, kept to show how they fail: in float16 their
+    O(n^2) coefficients overflow from n ~ 320, and that must stay visible.
+    """
+    with np.errstate(over="ignore"):
+        return np.asarray(value, dtype=np.float64).astype(dtype)

@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import to_dtype
+
 from . import _import_numba
 
 _import_numba()  # first: it sets the OpenMP wait policy before numba starts its pool
@@ -106,18 +108,18 @@ def launch(
     array ``n`` is broadcast on the host, coefficients included.
     """
     dtype = x.dtype
-    consts = [dtype.type(u) for u in uniforms]
+    consts = [to_dtype(u, dtype)[()] for u in uniforms]
     if n.ndim == 0:
         out = np.empty(x.shape, dtype)
         xs = _flat(x)
-        cs = [dtype.type(c) for c in coefficients]
+        cs = [to_dtype(c, dtype)[()] for c in coefficients]
     else:
         shape = np.broadcast_shapes(x.shape, n.shape)
         out = np.empty(shape, dtype)
         if not out.size:
             return out
         xs = _broadcast_flat(x, shape)
-        cs = [_broadcast_flat(np.asarray(c).astype(dtype), shape) for c in coefficients]
+        cs = [_broadcast_flat(to_dtype(c, dtype), shape) for c in coefficients]
     if out.size:
         serial = out.size < parallel_min or os.getpid() != _PID
         kernel(xs, out.reshape(-1), serial, *cs, *consts)

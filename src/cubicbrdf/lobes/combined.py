@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype
 from ..coefficients import split_point
 from . import cubic, tail
 from ._forms import check_form
@@ -34,7 +34,7 @@ __all__ = ["combined_lobe", "combined_lobe_derivative"]
 
 
 def _epicentre(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return x >= np.asarray(split_point(n)).astype(x.dtype)
+    return x >= to_dtype(split_point(n), x.dtype)
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:

@@ -29,34 +29,39 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype, to_dtype_as_written
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients
 from ._forms import check_form
 
 __all__ = ["cubic_lobe", "cubic_lobe_derivative"]
 
 
-def _cast(values, dtype):
-    return [np.asarray(v).astype(dtype) for v in values]
+def _cast(values, dtype, form="stable"):
+    cast = to_dtype if form == "stable" else to_dtype_as_written
+    return [cast(v, dtype) for v in values]
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
-        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype)
+        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype, form)
         return x * (c + x * (b + x * a))
     inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
     t = (1 - x) * inv_s
-    return x * (1 + t * (h1 + t * h2))
+    # Far outside its zone (t >> 1) the cubic is no lobe and may overflow to
+    # inf (NaN at x = 0 once t*t overflows): the combined lobe never selects it there.
+    with np.errstate(over="ignore", invalid="ignore"):
+        return x * (1 + t * (h1 + t * h2))
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
-        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype)
+        a, b, c, _ = _cast(cubic_coefficients(n), x.dtype, form)
         return c + x * (2 * b + x * (3 * a))
     inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
     t = (1 - x) * inv_s
     # f = x h(t), h = 1 + t (H1 + t H2), dt/dx = -1/s.
-    return (1 + t * (h1 + t * h2)) - x * inv_s * (h1 + 2 * t * h2)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return (1 + t * (h1 + t * h2)) - x * inv_s * (h1 + 2 * t * h2)
 
 
 def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:

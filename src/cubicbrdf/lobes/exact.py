@@ -16,17 +16,17 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return np.power(x, n.astype(x.dtype))
+    return np.power(x, to_dtype(n, x.dtype))
 
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    nd = n.astype(x.dtype)
+    nd = to_dtype(n, x.dtype)
     # n x^(n-1), written so that n = 1 gives exactly 1 also at x = 0.
     return nd * np.power(x, nd - 1)
 

@@ -19,17 +19,17 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return np.exp(-n.astype(x.dtype) * (1 - x))
+    return np.exp(-to_dtype(n, x.dtype) * (1 - x))
 
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return n.astype(x.dtype) * _value(x, n)
+    return to_dtype(n, x.dtype) * _value(x, n)
 
 
 def sg_lobe(x: Any, n: Any) -> Any:

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_exponent, finish, prepare
+from .._checks import as_exponent, finish, prepare, to_dtype
 
 __all__ = ["DEFAULT_K", "power_k_lobe", "power_k_lobe_derivative"]
 
@@ -37,8 +37,9 @@ DEFAULT_K = 4.0
 
 def _angle_terms(x: np.ndarray, n: np.ndarray, k: float):
     theta = 2 * np.arcsin(np.sqrt((1 - x) * 0.5))
-    scale = np.sqrt(n / k).astype(x.dtype)
-    y = scale * theta
+    scale = to_dtype(np.sqrt(n / k), x.dtype)
+    with np.errstate(over="ignore"):  # y -> inf only where it is far past the cut-off
+        y = scale * theta
     beyond = y >= np.pi / 2  # NaN compares False, so NaN propagates
     return theta, scale, y, beyond
 
@@ -46,7 +47,8 @@ def _angle_terms(x: np.ndarray, n: np.ndarray, k: float):
 def _value(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:
     _, _, y, beyond = _angle_terms(x, n, k)
     kd = x.dtype.type(k)
-    out = np.where(beyond, 0, np.power(np.maximum(np.cos(y), 0), kd))
+    with np.errstate(invalid="ignore"):  # cos(inf) is NaN only where beyond discards it
+        out = np.where(beyond, 0, np.power(np.maximum(np.cos(y), 0), kd))
     return out.astype(x.dtype, copy=False)
 
 
@@ -54,7 +56,7 @@ def _derivative(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarra
     theta, scale, y, beyond = _angle_terms(x, n, k)
     kd = x.dtype.type(k)
     sin_theta = np.sin(theta)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # d(delta)/dx = -1/sin(delta); sin(c delta)/sin(delta) -> c as delta -> 0.
         ratio = np.where(sin_theta > 0, np.sin(y) / sin_theta, scale)
     out = kd * scale * np.power(np.maximum(np.cos(y), 0), kd - 1) * ratio

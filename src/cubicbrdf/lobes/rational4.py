@@ -27,30 +27,31 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype
 from ..coefficients import rational4_coefficients
 
 __all__ = ["rational4_lobe", "rational4_lobe_derivative"]
 
 
 def _terms(x: np.ndarray, n: np.ndarray):
-    inv_s, a, b, c = (np.asarray(v).astype(x.dtype) for v in rational4_coefficients(n))
+    inv_s, a, b, c = (to_dtype(v, x.dtype) for v in rational4_coefficients(n))
     t = (1 - x) * inv_s
-    p = 1 + t * (a + t * (b + t * c))
+    with np.errstate(over="ignore"):  # P -> inf where the lobe is < 1e-30: f = x / inf = 0 there
+        p = 1 + t * (a + t * (b + t * c))
     return inv_s, a, b, c, t, p
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     *_, p = _terms(x, n)
-    p2 = p * p
     with np.errstate(over="ignore"):  # P^4 -> inf where the lobe is < 1e-30: f = 0 there
+        p2 = p * p
         return x / (p2 * p2)
 
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     inv_s, a, b, c, t, p = _terms(x, n)
-    dp_dt = a + t * (2 * b + t * (3 * c))
     with np.errstate(over="ignore", invalid="ignore"):
+        dp_dt = a + t * (2 * b + t * (3 * c))
         p4 = (p * p) ** 2
         # f = x P^-4, dt/dx = -1/s: f' = P^-4 + 4 x P' / (s P^5)
         out = (1 + 4 * x * inv_s * dp_dt / p) / p4

@@ -18,13 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
 
 
 def _denominator(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return 1 + (n - 1).astype(x.dtype) * (1 - x)
+    return 1 + to_dtype(n - 1, x.dtype) * (1 - x)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -33,7 +33,7 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     d = _denominator(x, n)
-    return n.astype(x.dtype) / (d * d)
+    return to_dtype(n, x.dtype) / (d * d)
 
 
 def schlick_lobe(x: Any, n: Any) -> Any:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare
+from .._checks import finish, prepare, to_dtype, to_dtype_as_written
 from ..coefficients import tail_coefficients, tail_stable_coefficients
 from ._forms import check_form
 
@@ -33,9 +33,9 @@ __all__ = ["tail_lobe", "tail_lobe_derivative"]
 
 def _denominator(x: np.ndarray, n: np.ndarray, form: str) -> np.ndarray:
     if form == "monomial":
-        A, B = (np.asarray(v).astype(x.dtype) for v in tail_coefficients(n))
+        A, B = (to_dtype_as_written(v, x.dtype) for v in tail_coefficients(n))
         return A - B * x
-    alpha, beta = (np.asarray(v).astype(x.dtype) for v in tail_stable_coefficients(n))
+    alpha, beta = (to_dtype(v, x.dtype) for v in tail_stable_coefficients(n))
     return alpha + beta * (1 - x)
 
 
@@ -44,7 +44,7 @@ def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
-    A = np.asarray(tail_coefficients(n).A).astype(x.dtype)
+    A = to_dtype(tail_coefficients(n).A, x.dtype)
     d = _denominator(x, n, form)
     return A / (d * d)
 

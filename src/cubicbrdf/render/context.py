@@ -14,7 +14,7 @@ __all__ = ["GL_INSTALL_HINT", "GLUnavailableError", "create_context", "describe_
 
 GL_INSTALL_HINT = (
     "cubicbrdf renders headless through EGL; on Debian/Ubuntu install Mesa's software "
-    "rasteriser with: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
+    "rasteriser with: apt-get install -y libgl1 libegl1 libegl-mesa0 libgl1-mesa-dri "
     "(scripts/bootstrap does this)"
 )
 
