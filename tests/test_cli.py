@@ -89,3 +89,29 @@ def test_console_script_runs_demo(tmp_path, gl_context):
     assert png.stat().st_size > 10_000
     assert str(png) in proc.stdout
     assert "combined" in proc.stdout and "schlick" in proc.stdout and "PSNR" in proc.stdout
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["analyze", "--n-max", "3", "--json", "{d}/missing/a.json"], "--json: the folder of"),
+        (["bench", "--quick", "--json", "{d}/missing/b.json"], "--json: the folder of"),
+        (["table", "-o", "{d}/t.xyz"], "cannot tell the format from"),
+    ],
+)
+def test_outputs_into_missing_folders_or_unknown_formats_are_refused(tmp_path, capsys, argv, message):
+    argv = [a.format(d=tmp_path) for a in argv]
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unexpected_failures_are_one_line_exit_1(monkeypatch, capsys):
+    import cubicbrdf.cli.core as core
+
+    def boom(args):
+        raise RuntimeError("the GL driver went away")
+
+    monkeypatch.setattr(core, "_cmd_eval", boom)
+    assert main(["eval", "--n", "5", "0.5"]) == 1
+    assert capsys.readouterr().err.strip() == "cubicbrdf: failed: RuntimeError: the GL driver went away"

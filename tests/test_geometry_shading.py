@@ -87,3 +87,9 @@ def test_no_specular_below_the_surface(below):
 def test_bad_shading_parameters(kw):
     with pytest.raises(ValueError, match=next(iter(kw))):
         shade([0, 0, 1], [0, 0, 1], [0, 0, 1], 5, **kw)
+
+
+@pytest.mark.parametrize("kw", [{"k_a": "x"}, {"light": "red"}, {"diffuse_color": [1, "g", 0]}])
+def test_non_numeric_shading_parameters_are_type_errors_naming_them(kw):
+    with pytest.raises(TypeError, match=next(iter(kw))):
+        shade([0, 0, 1], [0, 0, 1], [0, 0, 1], 5, **kw)

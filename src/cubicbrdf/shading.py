@@ -28,8 +28,15 @@ from .lobes import lobe
 __all__ = ["shade"]
 
 
+def _real(value: Any, name: str) -> np.ndarray:
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be a real number or RGB triple, got {value!r}")
+    return arr.astype(np.float64)
+
+
 def _colour(value: Any, name: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=np.float64)
+    arr = _real(value, name)
     if arr.shape[-1:] != (3,) and arr.ndim != 0:
         raise ValueError(f"{name} must be a scalar or an RGB triple, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
@@ -93,8 +100,9 @@ def shade(
     array([0.1, 0.1, 0.1])
     """
     for value, name in ((k_a, "k_a"), (k_d, "k_d"), (k_s, "k_s")):
-        if not np.isfinite(value) or value < 0:
-            raise ValueError(f"{name} must be finite and non-negative, got {value!r}")
+        coefficient = _real(value, name)
+        if coefficient.ndim or not np.isfinite(coefficient) or coefficient < 0:
+            raise ValueError(f"{name} must be a finite, non-negative number, got {value!r}")
     nrm = normalize(normal, "normal")
     l_dir = normalize(to_light, "to_light")
     v_dir = normalize(to_viewer, "to_viewer")

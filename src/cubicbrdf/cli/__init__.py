@@ -46,10 +46,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(str(exc), file=sys.stderr)
         return 2
     except (ValueError, TypeError, KeyError) as exc:
+        # the library's argument checks (bad n, method, size, scene value, ...)
         print(f"cubicbrdf: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
         print(f"cubicbrdf: failed: {exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # a failure while running (GL, numba, a bug): one line, exit 1
+        print(f"cubicbrdf: failed: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
 
 

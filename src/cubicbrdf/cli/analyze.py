@@ -180,6 +180,8 @@ def format_report(report: AccuracyReport) -> str:
 def _check_output_paths(json_path: str | None, figures: str | None) -> None:
     if json_path is not None and Path(json_path).is_dir():
         raise ValueError(f"--json must name a file, got the directory {json_path!r}")
+    if json_path is not None and not Path(json_path).absolute().parent.is_dir():
+        raise ValueError(f"--json: the folder of {json_path!r} does not exist")
     if figures is not None and Path(figures).exists() and not Path(figures).is_dir():
         raise ValueError(f"--figures must name a directory, got the file {figures!r}")
 
@@ -198,7 +200,6 @@ def _write_outputs(report: AccuracyReport, json_path: str | None, figures: str |
             staged += [(p, target / p.name) for p in write_figures(report, stage_dir)]
         if json_path is not None:
             target = Path(json_path)
-            target.parent.mkdir(parents=True, exist_ok=True)
             tmp = target.with_name(f".{target.name}.{os.getpid()}.part")  # plain open: the umask applies
             staged.append((tmp, target))
             with open(tmp, "w") as fh:
@@ -244,5 +245,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--n-log", type=_count, default=None, metavar="K",
                    help="K log-spaced real exponents in [n-min, n-max], ends included (default: every integer)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the numbers as JSON instead of printing the table")
-    p.add_argument("--figures", default=None, metavar="DIR", help="write the figures (PNG and SVG) into DIR")
+    p.add_argument("--figures", default=None, metavar="DIR", help="write the figures (PNG and SVG) into DIR (created if missing)")
     p.set_defaults(func=_cmd_analyze)

@@ -68,6 +68,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     unknown = [p for p in parts if p not in PARTS]
     if unknown:
         raise ValueError(f"--only takes {', '.join(PARTS)}, got {', '.join(unknown)}")
+    if args.json and not Path(args.json).absolute().parent.is_dir():
+        raise ValueError(f"--json: the folder of {args.json!r} does not exist")
     config = BenchConfig.quick(args.size) if args.quick else BenchConfig(size=args.size or 2**22)
     doc: dict[str, Any] = {}
     renderer = None

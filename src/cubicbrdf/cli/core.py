@@ -31,9 +31,14 @@ def _cmd_table(args: argparse.Namespace) -> int:
     from ..tables import TABLE_FORMATS, coefficient_table, save_table
 
     fmt = args.format
-    if fmt is None:
-        suffix = args.output.rsplit(".", 1)[-1].lower() if args.output and "." in args.output else ""
-        fmt = suffix if suffix in TABLE_FORMATS else "csv"
+    if fmt is None and args.output is None:
+        fmt = "csv"
+    elif fmt is None:
+        suffix = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
+        if suffix not in TABLE_FORMATS:
+            raise UsageError(f"cubicbrdf table: cannot tell the format from {args.output!r}; "
+                             f"use a .csv, .json or .npy name or --format")
+        fmt = suffix
     if fmt == "npy" and args.output is None:
         raise UsageError("cubicbrdf table: --format npy needs -o FILE (binary output)")
     table = coefficient_table(args.n_max)
@@ -89,7 +94,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("table", help="write the coefficient table for integer n")
     p.add_argument("--n-max", type=int, default=256, help="largest exponent (default 256)")
-    p.add_argument("--format", choices=("csv", "json", "npy"), default=None, help="default: from -o's extension, else csv")
+    p.add_argument("--format", choices=("csv", "json", "npy"), default=None, help="default: from -o's extension (csv on stdout)")
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout, csv/json only)")
     p.set_defaults(func=_cmd_table)
 

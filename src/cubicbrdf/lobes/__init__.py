@@ -149,7 +149,7 @@ LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
 
 RECOMMENDED_METHOD = "rational4"
 """The method we recommend, on the evidence of docs/beyond.md: one rational
-function, <= 0.52 % of the peak over the whole lobe and <= 0.31 % relative in
+function, <= 0.515 % of the peak over the whole lobe and <= 0.28 % relative in
 the epicentre for every real n in [1, 1000], and cheaper than the paper's
 combined lobe on every backend. ``lobe()``'s default stays the paper's
 ``"combined"``."""

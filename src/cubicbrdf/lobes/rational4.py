@@ -15,10 +15,10 @@ minimise both error targets (docs/beyond.md).
 Properties: exactly 1 at x = 1 and 0 at x = 0; x itself at n = 1; within
 [0, 1] and non-decreasing (P >= 1 increases with t); smooth everywhere (no
 pieces, no select); one division. Measured for every real n in [1, 1000]:
-whole-lobe absolute error <= 0.52 % of the peak, relative error in the
-epicentre <= 0.31 %. Stable in float32: every term of P is positive, 1 - x
-is exact near 1; for very large t, P^4 may overflow to inf and f becomes 0,
-which is within 1e-30 of x^n there.
+whole-lobe absolute error <= 0.515 % of the peak, relative error in the
+epicentre <= 0.28 %. Stable in float32: 1 - x is exact near 1 and P's
+Horner steps do not cancel (P >= 1); for very large t, P^4 may overflow to
+inf and f becomes 0, which is within 1e-30 of x^n there.
 """
 
 from __future__ import annotations
