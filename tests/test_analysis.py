@@ -384,7 +384,7 @@ def test_cli_prints_the_table(capsys):
 
 
 def test_cli_writes_json_and_figures(tmp_path, capsys):
-    target, figures = tmp_path / "out" / "accuracy.json", tmp_path / "figs"
+    target, figures = tmp_path / "accuracy.json", tmp_path / "figs"  # figs is created, a JSON folder must exist
     assert main(["analyze", "--n-max", "4", "--json", str(target), "--figures", str(figures)]) == 0
     captured = capsys.readouterr()
     assert captured.out == ""  # with --json the table is not printed

@@ -81,7 +81,9 @@ def test_every_function_of_every_model_compiles(tool, tmp_path, dialect):
 
 def test_a_broken_function_is_caught(tool, tmp_path):
     # the harness itself must be able to fail: an undefined identifier in one function
-    library = export_source("tail", "glsl").replace("c.beta * (1.0 - x)", "c.beta * (1.0 - y)")
+    good = export_source("tail", "glsl")
+    library = good.replace("return alpha + beta * u;", "return alpha + beta * w;")
+    assert library != good
     with pytest.raises(AssertionError):
         _glslang(tool, tmp_path, _caller(library, "glsl"), "glsl")
 

@@ -181,6 +181,9 @@ def glsl_source(file: str) -> str:
 
 
 
+_FILE_REQUIRES = {"combined": ("cubic", "tail")}
+"""GLSL files whose functions another file calls (combined.glsl uses the pieces')."""
+
 _STRUCT = re.compile(r"^struct (\w+) \{(.*?)^\};", re.M | re.S)
 
 
@@ -206,7 +209,9 @@ def library_source(keys: Iterable[str]) -> str:
     combined lobe cost 1.6x pow instead of 0.36x (docs/performance.md).
     """
     order = [lobe.file for lobe in _LOBES]
-    files = sorted({SHADER_LOBES[k].file for k in keys}, key=order.index)
+    wanted = {SHADER_LOBES[k].file for k in keys}
+    wanted |= {dep for f in wanted for dep in _FILE_REQUIRES.get(f, ())}
+    files = sorted(wanted, key=order.index)
     parts = []
     for file in files:
         src = glsl_source(file)

@@ -108,9 +108,7 @@ def brdf_file(model: str = "combined") -> str:
         for i in reversed(range(len(methods))):
             approx = f"(m == {i} ? {lobes[i].function}(x, {calls[i]}) : {approx})"
         legend = "\n".join(f"// model {i}: {m} ({get_model(m).label})" for i, m in enumerate(methods))
-    keys = [lobe.key for lobe in lobes]
-    if "combined" in methods:  # cubicbrdf_combined_from_n builds on the pieces' structs
-        keys += ["cubic", "tail"]
+    keys = [lobe.key for lobe in lobes]  # library_source adds the files combined.glsl calls
     selector = "\n    int m = int(model + 0.5);" if len(methods) > 1 else ""
     shader = f"""{library_source(keys)}
 {_needed_from_n(calls)}

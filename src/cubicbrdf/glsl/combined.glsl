@@ -2,7 +2,8 @@
 // x >= q (t <= 1), the rational tail below; C1 at q.
 // doi:10.31649/1681-7893-2023-46-2-37-43. Both pieces share u = 1 - x and
 // the factor x; branch-free: one select between the cubic's bracket and the
-// tail's reciprocal.
+// tail's reciprocal. The pieces' formulas are cubic.glsl's and tail.glsl's
+// (the library includes both files with this one).
 struct CubicbrdfCombined {
     float inv_s;    // 1 / (1 - q)
     float h1;       // stable cubic, coefficient of t
@@ -16,8 +17,8 @@ float cubicbrdf_combined(float x, CubicbrdfCombined c) {
     x = clamp(x, 0.0, 1.0);
     float u = 1.0 - x;
     float t = u * c.inv_s;
-    float epicentre = 1.0 + t * (c.h1 + t * c.h2);
-    float attenuation = 1.0 / (c.alpha + c.beta * u);
+    float epicentre = cubicbrdf_cubic_bracket(t, c.h1, c.h2);
+    float attenuation = 1.0 / cubicbrdf_tail_denominator(u, c.alpha, c.beta);
     return x * (t <= 1.0 ? epicentre : attenuation);
 }
 
@@ -34,5 +35,6 @@ struct CubicbrdfCombinedMonomial {
 // ops: add=0 mul=2 fma=3 div=1 rcp=0 transcendental=0 compare=1 select=1 (+ clamp)
 float cubicbrdf_combined_monomial(float x, CubicbrdfCombinedMonomial m) {
     x = clamp(x, 0.0, 1.0);
-    return x >= m.q ? x * (m.c + x * (m.b + x * m.a)) : x / (m.A - m.B * x);
+    return x >= m.q ? cubicbrdf_cubic_monomial_poly(x, m.a, m.b, m.c)
+                    : x / cubicbrdf_tail_monomial_denominator(x, m.A, m.B);
 }
