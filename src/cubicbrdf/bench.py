@@ -183,15 +183,38 @@ def _gl_source(library: str, declarations: str, prologue: str, call: str, lights
                                          call=call, lights=lights)
 
 
+def _paired_times(draws: dict[str, Callable[[], None]], reps: int, warmup: int = 2) -> dict[str, np.ndarray]:
+    """Seconds of each draw over ``reps`` rounds, each round timing every draw once, in turn.
+
+    Interleaving puts a lobe's timings and the baseline's in the same moments
+    of a shared machine's load, so their paired differences drift less than
+    two medians taken minutes apart.
+    """
+    for draw in draws.values():
+        for _ in range(warmup):
+            draw()
+    times: dict[str, list[float]] = {name: [] for name in draws}
+    for _ in range(reps):
+        for name, draw in draws.items():
+            start = time.perf_counter()
+            draw()
+            times[name].append(time.perf_counter() - start)
+    return {name: np.asarray(t) for name, t in times.items()}
+
+
 def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "uniform")) -> dict[str, Any]:
     """Marginal cost (ms per frame) of each lobe in the ALU-bound light-loop shader.
+
+    For each model the baseline and the lobe's variants are timed in
+    interleaved rounds (:func:`_paired_times`); the marginal cost is the
+    median of the paired differences.
 
     Returns
     -------
     dict
-        ``{"<model>": {"marginal_ms": t, "uniform_marginal_ms": t2, "ratio_to_pow": r}, "baseline_ms": b,
-        "evaluations": width * height * lights}``; ``marginal_ms`` is the
-        "load" variant.
+        ``{"<model>": {"marginal_ms": t, "uniform_marginal_ms": t2, "ratio_to_pow": r, ...},
+        "baseline_ms": b, "evaluations": width * height * lights}``; ``marginal_ms`` is
+        the "load" variant.
     """
     from .glsl import library_source, shader_lobe, shader_uniforms
     from .glsl.device import VERTEX_SHADER
@@ -205,54 +228,56 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
     colour = ctx.texture((width, height), 4, dtype="f4")
     fbo = ctx.framebuffer(color_attachments=[colour])  # no depth buffer: nothing can be rejected
     ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)  # state a renderer may have left on
-    programs = []
+    owned: list[Any] = []
 
-    def run(source: str, uniforms: dict[str, Any]) -> float:
+    def drawer(source: str, uniforms: dict[str, Any]) -> Callable[[], None]:
         prog = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
-        programs.append(prog)
+        vao = ctx.vertex_array(prog, [])
+        owned.extend([vao, prog])
         prog["u_to_light"].write(to_light.astype("f4").tobytes())
         prog["u_size"].value = (float(width), float(height))
         for name, value in uniforms.items():
             if name in prog:
                 prog[name].value = value
-        vao = ctx.vertex_array(prog, [])
-        fbo.use()
 
         def draw() -> None:
+            fbo.use()
             vao.render(vertices=3)
             ctx.finish()
 
-        try:
-            return median_time(draw, config.reps) * 1e3
-        finally:
-            vao.release()
+        return draw
 
     try:
-        baseline = run(_gl_source("", "", "", "x", lights), {})
-        out: dict[str, Any] = {"baseline_ms": baseline, "evaluations": width * height * lights}
+        baseline = drawer(_gl_source("", "", "", "x", lights), {})
+        out: dict[str, Any] = {"evaluations": width * height * lights}
+        baselines = []
         for method in config.methods:
             sl = shader_lobe(method)
             uniforms = {f"u_lobe.{k}": v for k, v in shader_uniforms(method, config.n).items()}
             decl = f"uniform {sl.struct} u_lobe;"
-            row = {}
+            draws = {"baseline": baseline}
             if "load" in variants:
-                src = _gl_source(library_source([sl.key]), decl, f"{sl.struct} c = {sl.load}(u_lobe);",
-                                 f"{sl.function}(x, c)", lights)
-                row["marginal_ms"] = run(src, uniforms) - baseline
+                draws["marginal_ms"] = drawer(_gl_source(library_source([sl.key]), decl,
+                                                         f"{sl.struct} c = {sl.load}(u_lobe);",
+                                                         f"{sl.function}(x, c)", lights), uniforms)
             if "uniform" in variants:
-                src = _gl_source(library_source([sl.key]), decl, "", f"{sl.function}(x, u_lobe)", lights)
-                row["uniform_marginal_ms"] = run(src, uniforms) - baseline
-            out[method] = row
+                draws["uniform_marginal_ms"] = drawer(_gl_source(library_source([sl.key]), decl, "",
+                                                                 f"{sl.function}(x, u_lobe)", lights), uniforms)
+            times = _paired_times(draws, config.reps)
+            baselines.append(times["baseline"])
+            out[method] = {key: float(np.median(t - times["baseline"])) * 1e3
+                           for key, t in times.items() if key != "baseline"}
+        out["baseline_ms"] = float(np.median(np.concatenate(baselines))) * 1e3
         pow_cost = out.get("exact", {})
         for method in config.methods:
             for key in ("marginal_ms", "uniform_marginal_ms"):
-                if key in out[method] and key in pow_cost and pow_cost[key] > 0:
+                if key in out[method] and pow_cost.get(key, 0) > 0:
                     out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
         return out
     finally:
         ctx.detect_framebuffer(0).use()
-        for prog in programs:
-            prog.release()
+        for obj in owned:
+            obj.release()
         fbo.release()
         colour.release()
 
