@@ -150,9 +150,10 @@ LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
 RECOMMENDED_METHOD = "rational4"
 """The method we recommend, on the evidence of docs/beyond.md: one rational
 function, <= 0.515 % of the peak over the whole lobe and <= 0.28 % relative in
-the epicentre for every real n in [1, 1000], and cheaper than the paper's
-combined lobe on every backend. ``lobe()``'s default stays the paper's
-``"combined"``."""
+the epicentre for every real n in [1, 1000] (the paper's combined lobe: 10 %
+and 0.70 %), at a fraction of pow's cost: 0.34x pow on llvmpipe (combined
+0.19x) and the same memory-bound throughput as combined on the compiled CPU
+backend. ``lobe()``'s default stays the paper's ``"combined"``."""
 
 
 def get_model(method: Any) -> LobeModel:
