@@ -33,7 +33,7 @@ def test_bench_quick_smoke(tmp_path, capsys, gl_context):
         assert set(doc["frame"][method]) == {"1", "16"} and all(v > 0 for v in doc["frame"][method].values())
     text = capsys.readouterr().out
     assert "auto/np.power" in text and "marginal" in text and "lights" in text
-    assert not list(tmp_path.glob("*.part"))
+    assert not list(tmp_path.glob("*.part*"))
 
 
 def test_bench_rejects_bad_arguments(capsys):

@@ -332,7 +332,7 @@ def test_cli_export_to_file(tmp_path, fmt, capsys):
     out = tmp_path / f"lib.{fmt}"
     assert main(["export", "--model", "all", "--format", fmt, "-o", str(out)]) == 0
     assert out.stat().st_size > 1000
-    assert not list(tmp_path.glob("*.part"))
+    assert not list(tmp_path.glob("*.part*"))
 
 
 @pytest.mark.parametrize(

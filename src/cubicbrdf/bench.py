@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from . import kernels
 from ._checks import check_positive_int
 from .lobes import LOBE_METHODS, lobe
 
@@ -137,14 +138,6 @@ def machine_info(gl: dict[str, str] | None = None) -> dict[str, Any]:
     return info
 
 
-def _numba_threads() -> Any:
-    try:
-        import numba
-    except ImportError:
-        return None
-    return numba
-
-
 def bench_cpu(x: np.ndarray, config: BenchConfig) -> dict[str, Any]:
     """Throughput (values/s) of every lobe on every CPU backend, np.power and a copy, over ``x``.
 
@@ -161,17 +154,12 @@ def bench_cpu(x: np.ndarray, config: BenchConfig) -> dict[str, Any]:
         "np.power": size / median_time(lambda: np.power(x, np.float32(n)), config.reps),
         "copy": size / median_time(lambda: x.copy(), config.reps),
     }
-    numba = _numba_threads()
     for method in config.methods:
         row = {"numpy": size / median_time(lambda: lobe(x, n, method, backend="numpy"), config.reps)}
-        if numba is not None and LOBE_METHODS[method].kernel is not None:
+        if kernels.available() and LOBE_METHODS[method].kernel is not None:
             row["numba"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
-            threads = numba.get_num_threads()
-            numba.set_num_threads(1)
-            try:
+            with kernels.threads(1):
                 row["numba_1thread"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
-            finally:
-                numba.set_num_threads(threads)
         row["auto"] = size / median_time(lambda: lobe(x, n, method), config.reps)
         out[method] = row
     return out

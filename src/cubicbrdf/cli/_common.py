@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import os
+from collections.abc import Callable
+from pathlib import Path
 
-__all__ = ["Parser", "UsageError", "number"]
+__all__ = ["Parser", "UsageError", "number", "part_path", "write_atomic"]
 
 
 class UsageError(Exception):
@@ -23,3 +26,19 @@ def number(text: str) -> float:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
+
+
+def part_path(path: Path) -> Path:
+    """The temporary name of ``path`` while it is written (keeps the extension for encoders)."""
+    return path.with_name(f".{path.stem}.part{path.suffix}")
+
+
+def write_atomic(path: Path, write: Callable[[Path], object]) -> Path:
+    """Run ``write(tmp)`` and rename tmp to ``path``: a failure leaves no partial file behind."""
+    tmp = part_path(path)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path

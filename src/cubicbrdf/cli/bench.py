@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from ._common import write_atomic
+
 PARTS = ("cpu", "gl", "frame")
 
 
@@ -107,13 +109,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             renderer.release()
     print(_report(doc))
     if args.json:
-        path = Path(args.json)
-        tmp = path.with_name(path.name + ".part")
-        try:
-            tmp.write_text(json.dumps(doc, indent=1) + "\n")
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
+        path = write_atomic(Path(args.json), lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
         print(f"wrote {path}", file=sys.stderr)
     return 0
 

@@ -3,21 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
 from ..glsl.export import EXPORT_FORMATS, export_source
 from ..lobes import LOBE_METHODS
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".part")
-    try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+from ._common import write_atomic
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
@@ -26,7 +17,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
         sys.stdout.write(text)
     else:
         path = Path(args.output)
-        _write_atomically(path, text)
+        write_atomic(path, lambda tmp: tmp.write_text(text))
         print(f"wrote {args.format} ({len(text.splitlines())} lines) to {path}", file=sys.stderr)
     return 0
 

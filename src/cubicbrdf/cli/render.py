@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import re
 import sys
 import time
@@ -21,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ._common import UsageError, number
+from ._common import UsageError, number, write_atomic
 
 DEFAULT_OUTPUT = "cubicbrdf-render.png"
 DEFAULT_MODELS = ("exact", "combined", "schlick")
@@ -110,25 +109,10 @@ def _check_output(path: Path, what: str) -> None:
 # -- atomic writers ----------------------------------------------------------------------------------------
 
 
-def _part(path: Path) -> Path:
-    """The temporary name of ``path`` while it is written (keeps the extension for encoders)."""
-    return path.with_name(f".{path.stem}.part{path.suffix}")
-
-
-def _write_atomic(path: Path, write) -> Path:
-    tmp = _part(path)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
-
-
 def _save_png(path: Path, image: np.ndarray) -> Path:
     from PIL import Image
 
-    return _write_atomic(path, lambda tmp: Image.fromarray(image).save(tmp, format="PNG"))
+    return write_atomic(path, lambda tmp: Image.fromarray(image).save(tmp, format="PNG"))
 
 
 def _save_float(path: Path, linear: np.ndarray) -> Path:
@@ -142,7 +126,7 @@ def _save_float(path: Path, linear: np.ndarray) -> Path:
             import imageio.v3 as iio
 
             iio.imwrite(tmp, data, extension=".exr")
-    return _write_atomic(path, write)
+    return write_atomic(path, write)
 
 
 def _save_animation(path: Path, frames: list[np.ndarray], fps: float) -> Path:
@@ -165,11 +149,11 @@ def _save_animation(path: Path, frames: list[np.ndarray], fps: float) -> Path:
 
             iio.imwrite(tmp, stack, plugin="pyav", codec="libx264", fps=fps)
 
-    return _write_atomic(path, write)
+    return write_atomic(path, write)
 
 
 def _save_json(path: Path, doc: dict) -> Path:
-    return _write_atomic(path, lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
+    return write_atomic(path, lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
 
 
 # -- rendering --------------------------------------------------------------------------------------------

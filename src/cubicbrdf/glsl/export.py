@@ -35,11 +35,8 @@ __all__ = ["EXPORT_FORMATS", "TABLE_N_MAX", "export_source", "table_source"]
 
 EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "json", "brdf-explorer")
 TABLE_N_MAX = 256
-_TABLE_FIELDS = {
-    "CubicbrdfCubic": ("inv_s", "h1", "h2"),
-    "CubicbrdfTail": ("alpha", "beta"),
-    "CubicbrdfCombined": ("inv_s", "h1", "h2", "alpha", "beta"),
-}
+_TABLE_FIELDS = {SHADER_LOBES[k].struct: SHADER_LOBES[k].fields for k in ("cubic", "tail", "combined")}
+"""The tabulated structs and their fields (the stable pieces' own)."""
 
 
 def _keys(model: str) -> list[str]:
