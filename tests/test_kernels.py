@@ -323,3 +323,46 @@ def test_fork_children_of_a_threaded_process_still_work():
 def test_kernels_are_exposed_on_the_package():
     assert cubicbrdf.kernels is kernels
     assert kernels.BACKENDS == ("auto", "numpy", "numba")
+
+
+_CACHE_SCRIPT = (
+    "import warnings, numpy as np, cubicbrdf\n"
+    "x = np.linspace(0, 1, 1 << 17)\n"
+    "with warnings.catch_warnings(record=True) as caught:\n"
+    "    warnings.simplefilter('always')\n"
+    "    for method in ('schlick', 'tail'):\n"
+    "        for _ in range(2):\n"
+    "            y = cubicbrdf.lobe(x, 25.0, method)\n"
+    "            assert np.array_equal(y, cubicbrdf.lobe(x, 25.0, method, backend='numpy')), method\n"
+    "for w in caught:\n"
+    "    print(w.category.__name__, '|', w.message)\n"
+)
+
+
+def _run_with_cache(cache_dir):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache_dir)}
+    run = subprocess.run([sys.executable, "-c", _CACHE_SCRIPT], env=env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    return [line for line in run.stdout.splitlines() if line]
+
+
+def test_a_corrupt_disk_cache_recompiles_with_one_warning(tmp_path):
+    # Issue 8: truncated .nbc files made every large lobe() call raise EOFError/UnpicklingError.
+    assert _run_with_cache(tmp_path) == []  # compiles and fills the cache
+    files = sorted(tmp_path.rglob("*.nbc"))
+    assert len(files) >= 2
+    for path in files:
+        path.write_bytes(path.read_bytes()[:10])
+    lines = _run_with_cache(tmp_path)
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("KernelCacheWarning |") and "cache" in lines[0], lines
+    assert _run_with_cache(tmp_path) == []  # the cache was healed: no warning next time
+
+
+def test_a_corrupt_cache_index_recompiles_with_one_warning(tmp_path):
+    assert _run_with_cache(tmp_path) == []
+    for path in sorted(tmp_path.rglob("*.nbi")):
+        path.write_bytes(path.read_bytes()[:7])
+    lines = _run_with_cache(tmp_path)
+    assert len(lines) == 1 and lines[0].startswith("KernelCacheWarning |"), lines
+    assert _run_with_cache(tmp_path) == []

@@ -18,7 +18,10 @@ of at least :data:`AUTO_MIN_SIZE` values (or when asked with
 ``backend="numba"``). Compiled code is cached on disk (numba ``cache=True``,
 in ``kernels/__pycache__`` or numba's user cache directory), so only the
 first process to use a kernel pays its compilation (~0.3-0.7 s per model,
-form, dtype and scalar/array n); later ones load it in milliseconds.
+form, dtype and scalar/array n); later ones load it in milliseconds. A
+corrupt or unreadable cache (truncated ``.nbc`` / ``.nbi`` files) never fails
+a call: the kernel is compiled afresh, its cache entry is reset, and one
+:class:`KernelCacheWarning` per process says so.
 
 Large inputs run on numba's thread pool (smaller ones on one thread, where
 waking the pool would cost more than it saves); :func:`threads` sets how
@@ -55,7 +58,17 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "available", "load", "num_threads", "threads"]
+__all__ = [
+    "AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "KernelCacheWarning", "available", "load", "num_threads", "threads",
+]
+
+
+class KernelCacheWarning(UserWarning):
+    """numba's disk cache of a kernel could not be read; the kernel was compiled afresh.
+
+    Issued once per process. Results are unaffected; only the compilation
+    time (~0.5 s per kernel) is paid again.
+    """
 
 BACKENDS = ("auto", "numpy", "numba")
 """Values of the ``backend=`` argument of :func:`cubicbrdf.lobe`."""

@@ -16,6 +16,7 @@ reused. CI starts from a clean tree and so always compiles afresh.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -23,7 +24,7 @@ import numpy as np
 
 from .._checks import to_dtype
 
-from . import _import_numba
+from . import KernelCacheWarning, _import_numba
 
 _import_numba()  # first: it sets the OpenMP wait policy before numba starts its pool
 
@@ -122,5 +123,60 @@ def launch(
         cs = [_broadcast_flat(to_dtype(c, dtype), shape) for c in coefficients]
     if out.size:
         serial = out.size < parallel_min or os.getpid() != _PID
-        kernel(xs, out.reshape(-1), serial, *cs, *consts)
+        call_kernel(kernel, xs, out.reshape(-1), serial, *cs, *consts)
     return out
+
+
+_cache_state = {"warned": False}
+
+
+def _from_numba_cache(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised while numba read or wrote its disk cache."""
+    tb = exc.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_globals.get("__name__") == "numba.core.caching":
+            return True
+        tb = tb.tb_next
+    return False
+
+
+def call_kernel(kernel: Callable[..., None], *args: Any) -> None:
+    """Call a cached kernel; a corrupt or unreadable disk cache recompiles it instead of failing.
+
+    numba loads a kernel's machine code from its disk cache on the first call
+    for each signature. A truncated or otherwise unreadable cache file
+    (EOFError, UnpicklingError, ...) is not the caller's problem: the kernel's
+    cache index is reset (so that the next process compiles and saves it
+    afresh), the kernel is compiled in memory, and one
+    :class:`~cubicbrdf.kernels.KernelCacheWarning` per process says so.
+    Errors that do not come from the cache propagate unchanged.
+    """
+    try:
+        kernel(*args)
+        return
+    except Exception as exc:
+        if not _from_numba_cache(exc):
+            raise
+        first = exc
+    from numba.core.caching import NullCache
+
+    cache = getattr(kernel, "_cache", None)
+    try:  # best effort: an empty index makes the next process recompile and re-save
+        if cache is not None:
+            cache.flush()
+    except Exception:
+        pass
+    kernel._cache = NullCache()  # this process: compile in memory, touch the cache no more
+    if not _cache_state["warned"]:
+        _cache_state["warned"] = True
+        name = getattr(kernel, "__qualname__", repr(kernel))
+        module = getattr(getattr(kernel, "py_func", None), "__module__", "cubicbrdf.kernels")
+        warnings.warn(
+            f"numba's disk cache of kernel {module}.{name} is unreadable "
+            f"({type(first).__name__}: {first}); compiling it afresh instead, and resetting its "
+            "cache entry so that the next process saves a good one. Later cache problems in this "
+            "process are handled the same way without a further warning.",
+            KernelCacheWarning,
+            stacklevel=2,
+        )
+    kernel(*args)
