@@ -18,7 +18,8 @@ and its normal is :math:`\partial_u S \times \partial_v S`, normalised.
 Public objects: :class:`Mesh`, :class:`MeshFileError`, :data:`MESH_SUFFIXES`,
 :func:`teapot_patches`, :func:`bezier_patch_mesh`, :func:`teapot_mesh`,
 :func:`torus_mesh`, :func:`sphere_proxy_mesh`, :func:`plane_mesh`,
-:func:`load_mesh_file`.
+:func:`vertex_normals`, :func:`load_mesh_file`, :data:`MAX_MESH_TRIANGLES`,
+:data:`MAX_MESH_FILE_BYTES`.
 
 References
 ----------
@@ -32,6 +33,7 @@ import os
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +42,8 @@ import numpy as np
 from .._checks import check_positive_int
 
 __all__ = [
+    "MAX_MESH_FILE_BYTES",
+    "MAX_MESH_TRIANGLES",
     "MESH_SUFFIXES",
     "Mesh",
     "MeshFileError",
@@ -50,9 +54,16 @@ __all__ = [
     "teapot_mesh",
     "teapot_patches",
     "torus_mesh",
+    "vertex_normals",
 ]
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".gltf", ".glb", ".off")
+#: Most triangles a mesh file may hold. Load and prepare are O(size log size): measured on
+#: 2 cores (``cubicbrdf.bench.bench_mesh_load``) about 0.5 s a million triangles of binary
+#: STL, plus the parse; the first GL frame and ~0.4 KB a triangle of peak memory come on top.
+MAX_MESH_TRIANGLES = 10_000_000
+#: Largest mesh file read at all (ASCII STL takes ~250 bytes a triangle).
+MAX_MESH_FILE_BYTES = 4 * 2**30
 
 
 class MeshFileError(ValueError):
@@ -333,43 +344,186 @@ def plane_mesh(size: float = 10.0, height: float = 0.0) -> Mesh:
 # -- mesh files ------------------------------------------------------------------------------------
 
 
-def load_mesh_file(path: str | os.PathLike) -> Mesh:
-    """Read a triangle mesh (OBJ, PLY, STL, glTF/GLB, OFF) through trimesh.
+def vertex_normals(positions: Any, faces: Any) -> np.ndarray:
+    r"""Area-weighted vertex normals: each vertex gets the normalised sum of its faces' normals.
 
-    Vertices are merged so that normals are smooth where faces share a
-    vertex; a glTF scene's meshes are joined with their transforms applied.
+    .. math::
+
+        n_v = \frac{\sum_{f \ni v} (p_1 - p_0) \times (p_2 - p_0)}
+                   {\left\| \sum_{f \ni v} (p_1 - p_0) \times (p_2 - p_0) \right\|},
+
+    the cross product being twice the face's area times its unit normal
+    (counter-clockwise winding). Linear in the mesh's size (one
+    ``np.bincount`` per coordinate). A vertex that no face uses, or whose
+    faces cancel, gets +y (any unit vector will do).
+
+    Parameters
+    ----------
+    positions : array_like, shape (V, 3)
+    faces : array_like of int, shape (F, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (V, 3) float64
+
+    Examples
+    --------
+    >>> vertex_normals([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]).tolist()
+    [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    corners = p[f]
+    face_n = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    flat = f.ravel()
+    summed = np.stack([np.bincount(flat, weights=np.repeat(face_n[:, c], 3), minlength=len(p)) for c in range(3)], axis=1)
+    length = np.linalg.norm(summed, axis=1, keepdims=True)
+    ok = (length[:, 0] > 0) & np.isfinite(length[:, 0])
+    out = np.tile([0.0, 1.0, 0.0], (len(p), 1))
+    out[ok] = summed[ok] / length[ok]
+    return out
+
+
+def _merge_vertices(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bit-identical float32 points merged into one: (unique points, index of each input point's merged one).
+
+    A 64-bit hash of each row, one sort, and a check that every row equals
+    its group's representative (an exact but slower ``np.unique(axis=0)`` on
+    the rare hash collision): O(V log V).
+    """
+    p = np.ascontiguousarray(positions, dtype=np.float32) + np.float32(0.0)  # -0.0 -> 0.0
+    bits = p.view(np.uint32).astype(np.uint64)
+    h = (bits[:, 0] << np.uint64(32)) | bits[:, 1]
+    h *= np.uint64(0x9E3779B97F4A7C15)
+    h ^= h >> np.uint64(29)
+    h ^= bits[:, 2] * np.uint64(0xC2B2AE3D27D4EB4F)
+    h ^= h >> np.uint64(32)
+    order = np.argsort(h)
+    sorted_h = h[order]
+    start = np.empty(len(h), dtype=bool)
+    start[:1] = True
+    np.not_equal(sorted_h[1:], sorted_h[:-1], out=start[1:])
+    first = order[start]
+    inverse = np.empty(len(h), dtype=np.int64)
+    inverse[order] = np.cumsum(start) - 1
+    unique = p[first]
+    if not np.array_equal(unique[inverse].view(np.uint32), p.view(np.uint32)):  # a hash collision
+        unique, inverse = np.unique(p, axis=0, return_inverse=True)
+    return unique, inverse.reshape(-1)
+
+
+def _binary_stl_count(path: Path) -> int | None:
+    """The triangle count of a binary STL whose size agrees with its header, else None (ASCII or corrupt)."""
+    with open(path, "rb") as fh:
+        head = fh.read(84)
+    if len(head) < 84:
+        return None
+    count = int(np.frombuffer(head[80:84], dtype="<u4")[0])
+    return count if path.stat().st_size == 84 + 50 * count else None
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(f"{type(exc).__name__}: {exc}".split())
+
+
+def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int], None] | None = None) -> Mesh:
+    """Read a triangle mesh (OBJ, PLY, STL, glTF/GLB, OFF) through trimesh; merge vertices and compute normals here.
+
+    trimesh only parses the file (``process=False``). Points that are equal
+    in float32 are merged, so that normals are smooth wherever faces share a
+    point (normals in the file are not used); normals are
+    :func:`vertex_normals`; zero-area triangles are dropped and every
+    triangle is wound counter-clockwise about its normals. A glTF scene's
+    meshes are joined with their transforms applied. Everything after the
+    parse is O(size log size) in numpy; the file may hold at most
+    :data:`MAX_MESH_TRIANGLES` triangles.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    progress : callable, optional
+        Called as ``progress(description, completed, total)`` before each
+        stage (``completed`` of ``total`` stages done; ``description`` names
+        the file and the stage) and once at the end with ``completed ==
+        total``. The parse itself gives no finer progress.
 
     Raises
     ------
     FileNotFoundError
         When ``path`` does not exist.
     MeshFileError
-        For an unsupported extension, a file trimesh cannot read, or one with
-        no triangles (trimesh reads some corrupt files as empty meshes).
+        For an unsupported extension, a file trimesh cannot read, one with no
+        triangles (trimesh reads some corrupt files as empty meshes), with
+        non-finite points, or with more than :data:`MAX_MESH_TRIANGLES`
+        triangles. The message names the file.
+    RuntimeError
+        When trimesh needs a Python module that is not installed (a broken
+        installation, not a bad file).
     """
     path = Path(path)
+    name = str(path)
     suffix = path.suffix.lower()
     if suffix not in MESH_SUFFIXES:
-        raise MeshFileError(f"mesh file {str(path)!r}: unsupported extension {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
+        raise MeshFileError(f"mesh file {name!r}: unsupported extension {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
     if not path.is_file():
-        raise FileNotFoundError(f"mesh file {str(path)!r} does not exist")
+        raise FileNotFoundError(f"mesh file {name!r} does not exist")
+    stages = ("reading", "merging vertices", "computing normals", "orienting faces")
+
+    def report(stage: int) -> None:
+        if progress is not None:
+            progress(f"{path.name}: {stages[stage]}" if stage < len(stages) else f"{path.name}: loaded", stage, len(stages))
+
+    def check_count(count: int) -> None:
+        if count > MAX_MESH_TRIANGLES:
+            raise MeshFileError(f"mesh file {name!r} has {count} triangles; the limit is {MAX_MESH_TRIANGLES} "
+                                f"(MAX_MESH_TRIANGLES): simplify the mesh")
+
+    size = path.stat().st_size
+    if size > MAX_MESH_FILE_BYTES:
+        raise MeshFileError(f"mesh file {name!r} is {size / 2**30:.1f} GiB; the limit is "
+                            f"{MAX_MESH_FILE_BYTES / 2**30:.0f} GiB (MAX_MESH_FILE_BYTES)")
+    if suffix == ".stl":
+        count = _binary_stl_count(path)
+        if count is not None:
+            check_count(count)
+    report(0)
     import trimesh
 
     try:
-        loaded = trimesh.load(str(path), force="mesh")
+        loaded = trimesh.load(name, force="mesh", process=False)
+    except ImportError as exc:
+        raise RuntimeError(f"reading mesh file {name!r} needs the Python module {exc.name or exc!s}, which is not "
+                           f"installed; reinstall cubicbrdf (pip install cubicbrdf) to get its dependencies") from exc
     except Exception as exc:  # trimesh raises anything from IndexError to KeyError on bad files
-        raise MeshFileError(f"mesh file {str(path)!r} could not be read ({type(exc).__name__}: {exc})") from exc
-    faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
-    if faces.ndim != 2 or faces.shape[0] == 0:
-        raise MeshFileError(f"mesh file {str(path)!r} has no triangles (empty or corrupt)")
-    positions = np.asarray(loaded.vertices, dtype=np.float64)
-    normals = np.asarray(loaded.vertex_normals, dtype=np.float64)
-    if not np.all(np.isfinite(positions)):
-        raise MeshFileError(f"mesh file {str(path)!r} has non-finite vertex positions")
-    normals = np.where(np.isfinite(normals), normals, 0.0)
-    bad = np.linalg.norm(normals, axis=1) < 0.5  # isolated vertices: any unit vector will do
-    normals[bad] = (0.0, 1.0, 0.0)
+        raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
     try:
-        return _orient_and_clean(positions, _unit(normals), faces.astype(np.int64))
+        faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
+        vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=np.float64)
+    except (ValueError, TypeError) as exc:
+        raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
+    if faces.ndim != 2 or faces.shape[0] == 0 or faces.shape[1] != 3 or vertices.ndim != 2 or vertices.shape[1:] != (3,):
+        raise MeshFileError(f"mesh file {name!r} has no triangles (empty or corrupt)")
+    check_count(faces.shape[0])
+    if faces.dtype.kind not in "iu" or faces.min() < 0 or faces.max() >= len(vertices):
+        raise MeshFileError(f"mesh file {name!r} is corrupt: its faces index vertices that do not exist "
+                            f"(it has {len(vertices)})")
+    report(1)
+    used = np.bincount(faces.ravel(), minlength=len(vertices)) > 0  # unreferenced points are dropped
+    points = vertices[used]
+    with np.errstate(over="ignore", invalid="ignore"):
+        finite = np.all(np.isfinite(points.astype(np.float32)))
+    if not finite:
+        raise MeshFileError(f"mesh file {name!r} has non-finite vertex positions (or ones beyond float32's range)")
+    compact = np.cumsum(used) - 1
+    unique, inverse = _merge_vertices(points)
+    faces = inverse[compact[faces]]
+    report(2)
+    positions = unique.astype(np.float64)
+    normals = vertex_normals(positions, faces)
+    report(3)
+    try:
+        mesh = _orient_and_clean(positions, normals, faces)
     except ValueError as exc:
-        raise MeshFileError(f"mesh file {str(path)!r}: {exc}") from exc
+        raise MeshFileError(f"mesh file {name!r}: {exc}") from exc
+    report(4)
+    return mesh
