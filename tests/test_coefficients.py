@@ -118,3 +118,24 @@ def test_bad_n_raises_value_error(bad):
 def test_non_numbers_raise_type_error(bad):
     with pytest.raises(TypeError, match=r"\bn\b"):
         cubic_coefficients(bad)
+
+
+@pytest.mark.parametrize("n", [1e154, 1e155, 1e300, 1.7976931348623157e308])
+def test_coefficients_of_huge_n_warn_nothing_and_are_never_nan(n):
+    # numpy RuntimeWarnings (divide by zero, overflow) escaped from cubic_coefficients(1e300).
+    import warnings
+
+    from cubicbrdf import rational4_coefficients, split_gap
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        values = [
+            *cubic_coefficients(n), *cubic_stable_coefficients(n), *tail_coefficients(n),
+            *tail_stable_coefficients(n), *rational4_coefficients(n), split_gap(n), split_point(n),
+        ]
+    assert not any(np.isnan(v) for v in values)
+    a, b, c, d = cubic_coefficients(n)
+    # true values beyond float64's range overflow to inf with their sign
+    assert a > 0 and b < 0 and c > 0 and d == 0
+    inv_s, h1, h2 = cubic_stable_coefficients(n)
+    assert np.isfinite(h1) and np.isfinite(h2) and inv_s > 0

@@ -7,6 +7,7 @@ Compilation is cached on disk, so only the first run on a machine pays it.
 from __future__ import annotations
 
 import os
+import warnings
 import subprocess
 import sys
 
@@ -366,3 +367,23 @@ def test_a_corrupt_cache_index_recompiles_with_one_warning(tmp_path):
     lines = _run_with_cache(tmp_path)
     assert len(lines) == 1 and lines[0].startswith("KernelCacheWarning |"), lines
     assert _run_with_cache(tmp_path) == []
+
+
+MONOMIAL_OVERFLOW = [(np.float32, n) for n in (1e19, 1e20, 1e39, 1e300)] + [
+    (np.float64, n) for n in (1e154, 1e155, 1e200, 1e300, 1.7976931348623157e308)
+]
+
+
+@pytest.mark.parametrize("method", ["cubic", "tail", "combined"])
+@pytest.mark.parametrize("dtype, n", MONOMIAL_OVERFLOW)
+def test_monomial_forms_overflow_identically_on_both_backends(method, dtype, n):
+    # Issue 12: numpy gave [0, nan], numba [0, 3.4e38] for combined/monomial at n = 1e20 in float32.
+    x = np.array([0.0, 0.25, 0.5, 0.999, 1.0], dtype=dtype)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = lobe(x, n, method, backend="numba", form="monomial")
+        want = lobe(x, n, method, backend="numpy", form="monomial")
+        arr = lobe(x, np.full(x.shape, n), method, backend="numba", form="monomial")
+    assert got.dtype == want.dtype == dtype
+    np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(arr, want)

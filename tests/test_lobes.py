@@ -318,3 +318,52 @@ def test_exponents_too_large_for_the_dtype_saturate(method, dtype, n, backend):
     assert not np.any(np.isnan(out)), out
     if method != "tail":  # the tail alone is no lobe at x = 1
         assert out[-1] == 1 and np.all(out[:2] <= 1e-3), out
+
+
+HUGE_N = [(np.float16, n) for n in (457.0, 7e4, 1e5, 1e20, 1e300)] + [
+    (np.float32, n) for n in (3.3e19, 1e20, 1e39, 1e300)
+] + [(np.float64, n) for n in (1e154, 1e155, 1e300, 1.7976931348623157e308)]
+
+
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize("dtype, n", HUGE_N)
+def test_every_method_is_exact_at_0_and_1_for_huge_n(method, dtype, n):
+    # Issue 14: lobe(0.0, 1e300, "cubic") was NaN (float16 from n = 457, float32 from 3.3e19).
+    backends = ("numpy",) if dtype == np.float16 else ("numpy", "numba")
+    x = np.array([0.0, 1.0], dtype=dtype)
+    for backend in backends:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            out = lobe(x, n, method, backend=backend)
+            scalar0 = lobe(dtype(0.0), n, method, backend=backend)
+        assert out.dtype == dtype and scalar0.dtype == dtype
+        assert out[0] == 0 and not np.signbit(out[0]), (backend, out)
+        assert scalar0 == 0 and not np.signbit(scalar0), (backend, scalar0)
+        if method != "tail":  # the tail alone is 1/alpha at x = 1
+            assert out[1] == 1, (backend, out)
+        else:
+            assert np.isfinite(out[1]) and out[1] >= 1, (backend, out)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_lobe_at_the_largest_float64_exponent_warns_nothing(method):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = lobe(np.array([0.0, 0.5, 1.0]), 1.7976931348623157e308, method)
+    assert out[0] == 0 and (method == "tail" or out[2] == 1)
+    assert 0 <= out[1] <= 1e-300 or method == "cubic"
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_negative_zero_clamps_to_positive_zero(method):
+    # lobe(-0.0, 25, "exact") returned -0.0
+    for dtype in (np.float16, np.float32, np.float64):
+        backends = ("numpy",) if dtype == np.float16 else ("numpy", "numba")
+        for backend in backends:
+            out = lobe(np.array([-0.0, -1.0, -np.inf], dtype=dtype), 25, method, backend=backend)
+            if method == "sg":  # e^-n at x = 0
+                assert np.all(out == out[0]) and not np.any(np.signbit(out)), out
+                continue
+            assert np.all(out == 0) and not np.any(np.signbit(out)), (backend, dtype, out)
+            scalar = lobe(dtype(-0.0), 25, method, backend=backend)
+            assert scalar == 0 and not np.signbit(scalar)

@@ -63,7 +63,8 @@ def as_cosine(x: Any, name: str = "x") -> np.ndarray:
     """
     arr = _real_array(x, name)
     dtype = np.result_type(arr, 1.0)
-    return np.clip(arr.astype(dtype, copy=False), 0.0, 1.0)
+    # "+ 0" turns -0.0 into +0.0 (x - 0 would not); NaN stays NaN
+    return np.clip(arr.astype(dtype, copy=False), 0.0, 1.0) + dtype.type(0)
 
 
 def as_exponent(n: Any, name: str = "n") -> np.ndarray:

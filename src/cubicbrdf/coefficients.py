@@ -93,6 +93,11 @@ class TailStable(NamedTuple):
     beta: np.ndarray
 
 
+def _quiet() -> np.errstate:
+    """Overflow, underflow and division by an underflowed s*s stay silent (see each function)."""
+    return np.errstate(over="ignore", divide="ignore", under="ignore")
+
+
 def _scalar_or_array(value: np.ndarray) -> Any:
     return value[()] if value.ndim == 0 else value
 
@@ -162,12 +167,15 @@ def cubic_coefficients(n: Any) -> CubicMonomial:
     Parameters
     ----------
     n : float or array_like
-        Specular exponent(s), finite and >= 1.
+        Specular exponent(s), finite and >= 1 (up to float64's largest value).
+        NaN, inf, n < 1: ValueError naming ``n``; non-real input: TypeError.
 
     Returns
     -------
     CubicMonomial
-        Named tuple of float64 values or arrays shaped like ``n``.
+        Named tuple of float64 values or arrays shaped like ``n``. Never NaN;
+        a, b, c grow like :math:`n^2` and, where their true value exceeds
+        float64's range (n above ~1e154), are +inf, -inf, +inf, silently.
 
     Examples
     --------
@@ -179,10 +187,11 @@ def cubic_coefficients(n: Any) -> CubicMonomial:
     1.0
     """
     n, s, q, ns = _gap_terms(n)
-    den = 2.0 * q * q * s * s
-    a = (1.0 - ns - 2.0 * s + 2.0 * s * s) / den
-    b = (-2.0 + 2.0 * ns + 6.0 * s - ns * s - 9.0 * s * s + 4.0 * s**3) / den
-    c = (1.0 - ns - 3.0 * s + 6.0 * s * s - 2.0 * s**3) / (2.0 * q * s * s)
+    with _quiet():  # a, b, c ~ n^2: beyond float64's range from n ~ 1e154, they overflow to +-inf
+        den = 2.0 * q * q * s * s
+        a = (1.0 - ns - 2.0 * s + 2.0 * s * s) / den
+        b = (-2.0 + 2.0 * ns + 6.0 * s - ns * s - 9.0 * s * s + 4.0 * s**3) / den
+        c = (1.0 - ns - 3.0 * s + 6.0 * s * s - 2.0 * s**3) / (2.0 * q * s * s)
     d = np.zeros_like(a)
     return CubicMonomial(*(_scalar_or_array(v) for v in (a, b, c, d)))
 
@@ -204,7 +213,8 @@ def cubic_stable_coefficients(n: Any) -> CubicStable:
     Returns
     -------
     CubicStable
-        ``(inv_s, h1, h2)``, float64.
+        ``(inv_s, h1, h2)``, float64; h1 and h2 are always finite, inv_s
+        is +inf (silently) only for n above ~1.2e308.
 
     Examples
     --------
@@ -216,7 +226,9 @@ def cubic_stable_coefficients(n: Any) -> CubicStable:
     den = 2.0 * q * q
     h1 = (-2.0 + ns + 5.0 * s - 4.0 * s * s) / den  # (written so n = 1 gives +0.0)
     h2 = (1.0 - ns - 2.0 * s + 2.0 * s * s) / den
-    return CubicStable(*(_scalar_or_array(v) for v in (1.0 / s, h1, h2)))
+    with _quiet():  # 1/s ~ n / ln 2 overflows to inf only for n > ~1.2e308
+        inv_s = 1.0 / s
+    return CubicStable(*(_scalar_or_array(v) for v in (inv_s, h1, h2)))
 
 
 def tail_coefficients(n: Any) -> TailMonomial:
@@ -232,7 +244,8 @@ def tail_coefficients(n: Any) -> TailMonomial:
     (1.0, 0.0)
     """
     n, s, q, ns = _gap_terms(n)
-    return TailMonomial(_scalar_or_array(2.0 * n * q), _scalar_or_array(2.0 * n - 2.0))
+    with _quiet():  # 2n overflows to inf (silently) for n > ~9e307
+        return TailMonomial(_scalar_or_array(2.0 * n * q), _scalar_or_array(2.0 * n - 2.0))
 
 
 def tail_stable_coefficients(n: Any) -> TailStable:
@@ -251,7 +264,8 @@ def tail_stable_coefficients(n: Any) -> TailStable:
     (0.632747, 48.0)
     """
     n, s, q, ns = _gap_terms(n)
-    return TailStable(_scalar_or_array(2.0 - 2.0 * ns), _scalar_or_array(2.0 * n - 2.0))
+    with _quiet():  # beta = 2n - 2 overflows to inf (silently) for n > ~9e307
+        return TailStable(_scalar_or_array(2.0 - 2.0 * ns), _scalar_or_array(2.0 * n - 2.0))
 
 
 # ---------------------------------------------------------------- beyond the paper: rational4
@@ -302,4 +316,6 @@ def rational4_coefficients(n: Any) -> Rational4:
     lead = 0.5 - s
     # "+ 0.0" turns the -0.0 of a negative polynomial times lead = 0 (n = 1) into 0.0
     a, b, c = (lead * (p0 + s * (p1 + s * (p2 + s * p3))) + 0.0 for p0, p1, p2, p3 in RATIONAL4_POLYNOMIALS)
-    return Rational4(*(_scalar_or_array(v) for v in (1.0 / s, a, b, c)))
+    with _quiet():  # 1/s overflows to inf (silently) only for n > ~1.2e308
+        inv_s = 1.0 / s
+    return Rational4(*(_scalar_or_array(v) for v in (inv_s, a, b, c)))

@@ -61,10 +61,10 @@ _PID = os.getpid()
 
 @njit(inline="always")
 def clamp(x):
-    """x clamped to [0, 1] in its own dtype; NaN fails both tests and stays NaN."""
+    """x clamped to [0, 1] in its own dtype (-0.0 to +0.0); NaN fails both tests and stays NaN."""
     zero = type(x)(0)
     one = type(x)(1)
-    x = zero if x < zero else x
+    x = zero if x <= zero else x
     return one if x > one else x
 
 
@@ -97,6 +97,7 @@ def launch(
     coefficients: Sequence[Any],
     uniforms: Sequence[float] = (),
     parallel_min: int = PARALLEL_MIN_SIZE,
+    casts: Sequence[Callable[[Any, Any], np.ndarray]] | None = None,
 ) -> np.ndarray:
     """Run ``kernel`` over ``x`` and return the lobe, shaped ``broadcast(x, n)``.
 
@@ -107,20 +108,25 @@ def launch(
     the ``uniforms`` (constants that do not depend on n, cast likewise). A
     scalar ``n`` takes the fast path (no copy of a contiguous ``x``); an
     array ``n`` is broadcast on the host, coefficients included.
+    ``casts`` gives the cast of each coefficient (default: all
+    :func:`~cubicbrdf._checks.to_dtype`, saturating); the paper's monomial
+    forms pass :func:`~cubicbrdf._checks.to_dtype_as_written` for theirs, as
+    their numpy evaluators do, so that both backends overflow alike.
     """
     dtype = x.dtype
     consts = [to_dtype(u, dtype)[()] for u in uniforms]
+    casts = list(casts) if casts is not None else [to_dtype] * len(coefficients)
     if n.ndim == 0:
         out = np.empty(x.shape, dtype)
         xs = _flat(x)
-        cs = [to_dtype(c, dtype)[()] for c in coefficients]
+        cs = [cast(c, dtype)[()] for cast, c in zip(casts, coefficients)]
     else:
         shape = np.broadcast_shapes(x.shape, n.shape)
         out = np.empty(shape, dtype)
         if not out.size:
             return out
         xs = _broadcast_flat(x, shape)
-        cs = [_broadcast_flat(to_dtype(c, dtype), shape) for c in coefficients]
+        cs = [_broadcast_flat(cast(c, dtype), shape) for cast, c in zip(casts, coefficients)]
     if out.size:
         serial = out.size < parallel_min or os.getpid() != _PID
         call_kernel(kernel, xs, out.reshape(-1), serial, *cs, *consts)

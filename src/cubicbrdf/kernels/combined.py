@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from .._checks import to_dtype, to_dtype_as_written
 from ..coefficients import (
     cubic_coefficients,
     cubic_stable_coefficients,
@@ -70,5 +71,7 @@ def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     q = split_point(n)
     if form == "monomial":
         a, b, c, _ = cubic_coefficients(n)
-        return launch(x, n, monomial_kernel, (q, a, b, c, *tail_coefficients(n)))
+        # q saturates (it is <= 1); the pieces' coefficients are cast as written, as in numpy
+        casts = [to_dtype] + [to_dtype_as_written] * 5
+        return launch(x, n, monomial_kernel, (q, a, b, c, *tail_coefficients(n)), casts=casts)
     return launch(x, n, stable_kernel, (q, *cubic_stable_coefficients(n), *tail_stable_coefficients(n)))

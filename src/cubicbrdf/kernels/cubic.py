@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from .._checks import to_dtype_as_written
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients
 from ._common import JIT, at, clamp, launch
 
@@ -20,7 +21,8 @@ def stable_piece(x, inv_s, h1, h2):
     """The stable cubic at a clamped x (also inlined by the combined kernel)."""
     one = type(x)(1)
     t = (one - x) * inv_s
-    return x * (one + t * (h1 + t * h2))
+    f = x * (one + t * (h1 + t * h2))
+    return f if x > type(x)(0) else x  # exactly 0 at x = 0, also where t*t overflows
 
 
 @njit(inline="always")
@@ -52,5 +54,5 @@ def monomial_kernel(x, out, serial, a, b, c):
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
         a, b, c, _ = cubic_coefficients(n)
-        return launch(x, n, monomial_kernel, (a, b, c))
+        return launch(x, n, monomial_kernel, (a, b, c), casts=[to_dtype_as_written] * 3)
     return launch(x, n, stable_kernel, cubic_stable_coefficients(n))

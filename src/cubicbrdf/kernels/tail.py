@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from .._checks import to_dtype_as_written
 from ..coefficients import tail_coefficients, tail_stable_coefficients
 from ._common import JIT, at, clamp, launch
 
@@ -50,5 +51,5 @@ def monomial_kernel(x, out, serial, A, B):
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
-        return launch(x, n, monomial_kernel, tail_coefficients(n))
+        return launch(x, n, monomial_kernel, tail_coefficients(n), casts=[to_dtype_as_written] * 2)
     return launch(x, n, stable_kernel, tail_stable_coefficients(n))

@@ -213,7 +213,9 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
         the kernels when numba is installed, the dtype is float32/float64 and
         the output has at least :data:`cubicbrdf.kernels.AUTO_MIN_SIZE`
         values, numpy otherwise. Both agree to float32 rounding (the
-        rational lobes bit for bit). Unknown names raise ValueError.
+        rational lobes bit for bit, including the paper's monomial forms
+        where their coefficients overflow the dtype: both give the same
+        inf/NaN there). Unknown names raise ValueError.
     **options
         Model options: ``k`` for ``power_k``, ``form`` ("stable" or
         "monomial") for ``cubic``, ``tail`` and ``combined``. Any other

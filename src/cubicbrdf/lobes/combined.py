@@ -38,6 +38,7 @@ def _epicentre(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
+    # Both pieces are evaluated and one selected (as in the kernels).
     out = np.where(_epicentre(x, n), cubic._value(x, n, form), tail._value(x, n, form))
     return out.astype(x.dtype, copy=False)
 

@@ -13,10 +13,15 @@ Two forms of the same polynomial:
 - ``form="stable"`` (default): :math:`x (1 + t (H_1 + t H_2))` with
   :math:`t = (1 - x)/s`, :math:`s = 1 - q`. On [q, 1], 1 - x is exact in
   float32 and every term is O(1), so float32 stays within ~2e-7 of float64.
-  Exactly 0 at x = 0, 1 at x = 1, and x itself at n = 1.
+  Exactly 0 at x = 0 (also where t*t overflows: n >= 457 in float16,
+  3.3e19 in float32), 1 at x = 1, and x itself at n = 1, for every n.
 - ``form="monomial"``: the paper's Horner form :math:`x (c + x (b + a x))`;
   a, b, c are O(n^2) with alternating signs, so in float32 it cancels
   catastrophically for large n (errors ~1e-3 at n = 256, O(1) at n = 10^4).
+  Its coefficients are cast as a shader would, so once one overflows the
+  dtype (float16 from n ~ 320, float32 from n ~ 1.6e19, float64 from
+  n ~ 1e154) the form gives inf or NaN -- on both backends identically,
+  bit for bit, and without a RuntimeWarning.
 
 References
 ----------
@@ -44,19 +49,22 @@ def _cast(values, dtype, form="stable"):
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
         a, b, c, _ = _cast(cubic_coefficients(n), x.dtype, form)
-        return x * (c + x * (b + x * a))
+        with np.errstate(all="ignore"):  # overflowed coefficients give inf/NaN, as written
+            return x * (c + x * (b + x * a))
     inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
     t = (1 - x) * inv_s
     # Far outside its zone (t >> 1) the cubic is no lobe and may overflow to
-    # inf (NaN at x = 0 once t*t overflows): the combined lobe never selects it there.
+    # inf: the combined lobe never selects it there. At x = 0 (where t*t may
+    # overflow, and 0 * inf is NaN) it is x itself, 0, exactly.
     with np.errstate(over="ignore", invalid="ignore"):
-        return x * (1 + t * (h1 + t * h2))
+        return np.where(x > 0, x * (1 + t * (h1 + t * h2)), x)
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     if form == "monomial":
         a, b, c, _ = _cast(cubic_coefficients(n), x.dtype, form)
-        return c + x * (2 * b + x * (3 * a))
+        with np.errstate(all="ignore"):
+            return c + x * (2 * b + x * (3 * a))
     inv_s, h1, h2 = _cast(cubic_stable_coefficients(n), x.dtype)
     t = (1 - x) * inv_s
     # f = x h(t), h = 1 + t (H1 + t H2), dt/dx = -1/s.

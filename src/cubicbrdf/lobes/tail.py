@@ -9,7 +9,9 @@ matched to :math:`x^n` in value (1/2) and slope at :math:`q = 0.5^{1/n}`.
   non-negative terms, so no cancellation; exactly x at n = 1.
 - ``form="monomial"``: the paper's :math:`x / (A - B x)`, a difference of two
   numbers near 2n, which loses :math:`\log_{10} n` digits in float32 near
-  x = 1.
+  x = 1. A and B are cast as written: once they overflow the dtype (float16
+  from n ~ 32752, float32 from n ~ 1.7e38) it gives NaN, on both backends
+  identically and without a RuntimeWarning.
 
 Its derivative is :math:`g'(x) = A / (A - Bx)^2`.
 
@@ -40,13 +42,16 @@ def _denominator(x: np.ndarray, n: np.ndarray, form: str) -> np.ndarray:
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
-    return x / _denominator(x, n, form)
+    # The monomial form's overflowed coefficients give inf - inf = NaN, as written (no warning).
+    with np.errstate(all="ignore") if form == "monomial" else np.errstate():
+        return x / _denominator(x, n, form)
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     A = to_dtype(tail_coefficients(n).A, x.dtype)
-    d = _denominator(x, n, form)
-    return A / (d * d)
+    with np.errstate(all="ignore") if form == "monomial" else np.errstate(over="ignore", under="ignore"):
+        d = _denominator(x, n, form)
+        return A / (d * d)
 
 
 def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
