@@ -367,3 +367,36 @@ def test_negative_zero_clamps_to_positive_zero(method):
             assert np.all(out == 0) and not np.any(np.signbit(out)), (backend, dtype, out)
             scalar = lobe(dtype(-0.0), 25, method, backend=backend)
             assert scalar == 0 and not np.signbit(scalar)
+
+
+def _mp_power_k(x, n, k):
+    mpmath.mp.dps = 50
+    y = mpmath.sqrt(mpmath.mpf(n) / mpmath.mpf(k)) * mpmath.acos(mpmath.mpf(float(x)))
+    return 0.0 if y >= mpmath.pi / 2 else float(mpmath.cos(y) ** mpmath.mpf(k))
+
+
+@pytest.mark.parametrize("k", [9.0, 100.0, 1e4, 1e6, 1e10, 1e12])
+@pytest.mark.parametrize("dtype", [np.float16, np.float32, np.float64])
+def test_power_k_with_large_k_is_evaluated_robustly(k, dtype):
+    # Issue 13: lobe(np.float32(0.5), 25, "power_k", k=1e10) returned 1.0 (~1e-6 expected).
+    xs = np.array([0.0, 0.5, 0.9, 0.99, 0.999, 1.0])
+    backends = ("numpy",) if dtype == np.float16 else ("numpy", "numba")
+    for n in (1.0, 25.0, 1000.0):
+        ref = np.array([_mp_power_k(x, n, k) for x in xs.astype(dtype)])
+        for backend in backends:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                got = lobe(xs.astype(dtype), n, "power_k", backend=backend, k=k)
+            assert got.dtype == dtype
+            tol = {np.float16: 2e-3, np.float32: 2e-6, np.float64: 1e-13}[dtype]
+            assert np.allclose(got, ref, rtol=tol * 10, atol=tol), (n, backend, got, ref)
+    got = lobe(np.float32(0.5), 25, "power_k", k=1e10)
+    assert got == pytest.approx(_mp_power_k(0.5, 25, 1e10), rel=1e-5)
+
+
+def test_power_k_above_its_bound_is_a_value_error():
+    from cubicbrdf.lobes.power_k import MAX_K
+
+    for bad in (MAX_K * 10, 1e300):
+        with pytest.raises(ValueError, match=r"k must be .*<= 1e\+12, got (1e\+300|1e\+13|10000000000000\.0)"):
+            lobe(0.5, 25, "power_k", k=bad)

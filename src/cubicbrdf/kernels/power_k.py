@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..lobes.power_k import DEFAULT_K
+from ..lobes.power_k import DEFAULT_K, POW_MAX_K
 from ._common import JIT, at, clamp, launch
 
 
@@ -24,6 +24,29 @@ def _power_k(x, scale, k, half_pi):
     c = np.cos(y)
     c = zero if c < zero else c  # NaN stays NaN, as with np.maximum
     return zero if y >= half_pi else c**k
+
+
+@njit(inline="always")
+def _power_k_log(x, scale, k, half_pi):
+    """k > POW_MAX_K: exp(k log1p(-2 sin^2(y/2))), the numpy backend's operations in its order."""
+    zero = type(x)(0)
+    one = type(x)(1)
+    half = type(x)(0.5)
+    y = scale * (type(x)(2) * np.arcsin(np.sqrt((one - x) * half)))
+    h = np.sin(y * half)
+    u = type(x)(2) * h * h
+    u = one if u > one else u  # NaN stays NaN, as with np.minimum
+    return zero if y >= half_pi else np.exp(k * np.log1p(-u))
+
+
+@njit(**JIT)
+def log_kernel(x, out, serial, scale, k, half_pi):
+    if serial:
+        for i in range(x.size):
+            out[i] = _power_k_log(clamp(x[i]), at(scale, i), k, half_pi)
+    else:
+        for i in prange(x.size):
+            out[i] = _power_k_log(clamp(x[i]), at(scale, i), k, half_pi)
 
 
 @njit(**JIT)
@@ -37,4 +60,5 @@ def kernel(x, out, serial, scale, k, half_pi):
 
 
 def _value(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:
-    return launch(x, n, kernel, (np.sqrt(n / k),), uniforms=(k, np.pi / 2), parallel_min=1 << 14)
+    chosen = kernel if k <= POW_MAX_K else log_kernel
+    return launch(x, n, chosen, (np.sqrt(n / k),), uniforms=(k, np.pi / 2), parallel_min=1 << 14)

@@ -13,6 +13,17 @@ Gaussian. It needs the angle itself, i.e. an inverse cosine per evaluation,
 which is what the paper holds against it. The angle is computed as
 :math:`2 \arcsin\sqrt{(1 - x)/2}`, which stays accurate near x = 1 in float32.
 
+For k <= :data:`POW_MAX_K` (8: the presets and the default) the power is
+evaluated as written, :math:`\cos(y)^k`. Above it, :math:`\cos y`'s rounding
+raised to the k-th power would dominate (k = 1e10 in float32 gave 1 for a
+lobe of 1e-6: cos y rounds to 1), so it is evaluated as
+:math:`\exp(k\,\mathrm{log1p}(-2\sin^2(y/2)))`, which has no cancellation and
+tends to the Gaussian limit :math:`e^{-n\delta^2/2}` as it should; float16
+input is then evaluated in float32 and rounded once. k is bounded by
+:data:`MAX_K` (1e12), which keeps :math:`2\sin^2(y/2)` clear of float32's
+subnormal range; beyond k ~ 1e8 (float32) or 1e16 (float64) the lobe equals
+its Gaussian limit to working precision anyway.
+
 The presets ``power_k2``, ``power_k4`` and ``power_k8`` of the method table
 fix k = 2, 4, 8.
 
@@ -30,9 +41,20 @@ import numpy as np
 
 from .._checks import as_exponent, finish, prepare, to_dtype
 
-__all__ = ["DEFAULT_K", "power_k_lobe", "power_k_lobe_derivative"]
+__all__ = ["DEFAULT_K", "MAX_K", "POW_MAX_K", "power_k_lobe", "power_k_lobe_derivative"]
 
 DEFAULT_K = 4.0
+
+POW_MAX_K = 8.0
+"""Largest k evaluated as ``cos(y) ** k``; larger k use the exp-log1p form."""
+
+MAX_K = 1e12
+"""Largest k accepted (ValueError above it)."""
+
+
+def _work(x: np.ndarray, k: float) -> np.ndarray:
+    """x in the dtype power-k is evaluated in: its own, or float32 for float16 with large k."""
+    return x if k <= POW_MAX_K else x.astype(np.result_type(x.dtype, np.float32), copy=False)
 
 
 def _angle_terms(x: np.ndarray, n: np.ndarray, k: float):
@@ -44,29 +66,48 @@ def _angle_terms(x: np.ndarray, n: np.ndarray, k: float):
     return theta, scale, y, beyond
 
 
+def _log_cos(y: np.ndarray) -> np.ndarray:
+    """log(cos y) as log1p(-2 sin^2(y/2)), for 0 <= y < pi/2 (-inf at pi/2; NaN stays NaN)."""
+    with np.errstate(invalid="ignore", divide="ignore"):  # sin(inf), log1p(-1): only past the cut-off
+        h = np.sin(y * 0.5)
+        u = np.minimum(2 * h * h, 1)
+        return np.log1p(-u)
+
+
+def _cos_power(y: np.ndarray, k: float, power: float) -> np.ndarray:
+    """cos(y)**power (power = k or k - 1), in the form k calls for."""
+    pd = y.dtype.type(power)
+    with np.errstate(invalid="ignore", under="ignore"):  # cos(inf): only where beyond discards it
+        if k <= POW_MAX_K:
+            return np.power(np.maximum(np.cos(y), 0), pd)
+        return np.exp(pd * _log_cos(y))
+
+
 def _value(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:
-    _, _, y, beyond = _angle_terms(x, n, k)
-    kd = x.dtype.type(k)
-    with np.errstate(invalid="ignore"):  # cos(inf) is NaN only where beyond discards it
-        out = np.where(beyond, 0, np.power(np.maximum(np.cos(y), 0), kd))
+    xw = _work(x, k)
+    _, _, y, beyond = _angle_terms(xw, n, k)
+    out = np.where(beyond, 0, _cos_power(y, k, k))
     return out.astype(x.dtype, copy=False)
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:
-    theta, scale, y, beyond = _angle_terms(x, n, k)
-    kd = x.dtype.type(k)
+    xw = _work(x, k)
+    theta, scale, y, beyond = _angle_terms(xw, n, k)
+    kd = xw.dtype.type(k)
     sin_theta = np.sin(theta)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # d(delta)/dx = -1/sin(delta); sin(c delta)/sin(delta) -> c as delta -> 0.
         ratio = np.where(sin_theta > 0, np.sin(y) / sin_theta, scale)
-    out = kd * scale * np.power(np.maximum(np.cos(y), 0), kd - 1) * ratio
-    return np.where(beyond, 0, out).astype(x.dtype, copy=False)
+        out = kd * scale * _cos_power(y, k, k - 1) * ratio
+        return np.where(beyond, 0, out).astype(x.dtype, copy=False)
 
 
 def _check_k(k: Any) -> float:
     k = as_exponent(k, name="k")
     if k.ndim:
         raise TypeError(f"k must be a single real number, got an array of shape {k.shape}")
+    if k > MAX_K:
+        raise ValueError(f"k must be a finite real number >= 1 and <= {MAX_K:g}, got {float(k)!r}")
     return float(k)
 
 
@@ -80,7 +121,9 @@ def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     n : float or array_like
         Specular exponent, finite and >= 1.
     k : float, default 4
-        Power of the cosine, finite and >= 1.
+        Power of the cosine, a single finite real in [1, :data:`MAX_K`] (1e12);
+        outside it ValueError naming ``k``, an array TypeError. Large k are
+        evaluated robustly (see the module docstring).
 
     Examples
     --------
