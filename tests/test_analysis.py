@@ -419,11 +419,11 @@ def test_cli_bad_values_exit_2(argv, message, capsys):
 
 def test_cli_bad_paths_exit_2_before_computing(tmp_path, capsys):
     assert main(["analyze", "--n-max", "2", "--json", str(tmp_path)]) == 2
-    assert "--json must name a file" in capsys.readouterr().err
+    assert "--json" in (err := capsys.readouterr().err) and "is a directory" in err
     afile = tmp_path / "file"
     afile.write_text("x")
     assert main(["analyze", "--n-max", "2", "--figures", str(afile)]) == 2
-    assert "--figures must name a directory" in capsys.readouterr().err
+    assert "--figures" in (err := capsys.readouterr().err) and "must name a directory" in err
 
 
 def test_cli_failure_leaves_no_partial_files(tmp_path, monkeypatch, capsys):

@@ -49,7 +49,7 @@ def test_eval_float32_and_k(capsys):
         (["eval", "--n", "5", "--k", "2", "0.5"], "unexpected keyword option"),
         (["eval", "--n", "five", "0.5"], "invalid number: 'five'"),
         (["eval", "0.5"], "--n"),
-        (["table", "--n-max", "0"], "n_max must be >= 1 and <= 10000000, got 0"),
+        (["table", "--n-max", "0"], "--n-max must be within 1..10000000, got 0"),
         (["frobnicate"], "invalid choice"),
     ],
 )
@@ -68,10 +68,10 @@ def test_table_to_files(tmp_path, capsys):
     assert len(json.loads(capsys.readouterr().out)["rows"]) == 3
 
 
-def test_table_write_failure_exits_1_and_leaves_nothing(tmp_path, capsys):
+def test_table_into_a_missing_folder_exits_2_and_leaves_nothing(tmp_path, capsys):
     target = tmp_path / "missing-dir" / "t.csv"
-    assert main(["table", "-o", str(target)]) == 1
-    assert "failed" in capsys.readouterr().err
+    assert main(["table", "-o", str(target)]) == 2
+    assert "-o" in (err := capsys.readouterr().err) and "does not exist" in err
     assert not target.exists() and not (tmp_path / "missing-dir").exists()
 
 
@@ -94,8 +94,8 @@ def test_console_script_runs_demo(tmp_path, gl_context):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["analyze", "--n-max", "3", "--json", "{d}/missing/a.json"], "--json: the folder of"),
-        (["bench", "--quick", "--json", "{d}/missing/b.json"], "--json: the folder of"),
+        (["analyze", "--n-max", "3", "--json", "{d}/missing/a.json"], "/missing' does not exist"),
+        (["bench", "--quick", "--json", "{d}/missing/b.json"], "/missing' does not exist"),
         (["table", "-o", "{d}/t.xyz"], "cannot tell the format from"),
     ],
 )

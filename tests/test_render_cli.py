@@ -152,7 +152,7 @@ def test_without_gl_the_default_scene_fails_plainly(no_gl, tmp_path, capsys, mon
         (["--size", "0x360"], "width and height must be within 1..16384"),
         (["--size", "20000x100"], "width and height must be within 1..16384"),
         (["--size", "16384x16384"], "GiB of buffers, more than the"),
-        (["--n", "0.5"], "--n must be a finite number >= 1"),
+        (["--n", "0.5"], "--n must be a finite number within 1..1e+10"),
         (["--frames", "0", "-o", "x.gif"], "--frames must be within 1..3600"),
         (["-o", "out.jpg"], "must end in .png"),
         (["--frames", "2", "-o", "out.png"], "must end in .gif or .mp4"),
@@ -238,11 +238,13 @@ def test_missing_and_broken_scene_files(tmp_path, capsys):
 def test_a_failing_write_leaves_nothing_behind(tmp_path, monkeypatch, capsys):
     from cubicbrdf.cli import render as cli_render
 
-    def broken(path, doc):
-        raise OSError(f"disk full writing {path}")
+    def broken(doc):
+        def write(tmp):
+            raise OSError(28, "No space left on device")
+        return write
 
-    monkeypatch.setattr(cli_render, "_save_json", broken)
+    monkeypatch.setattr(cli_render, "_json_writer", broken)
     assert main(["render", "--scene", "spheres", "--backend", "cpu", "--size", "16x16", "-o", str(tmp_path / "a.png"),
                  "--float-out", str(tmp_path / "a.npy"), "--metrics", str(tmp_path / "a.json")]) == 1
-    assert "disk full" in capsys.readouterr().err
+    assert "--metrics" in (err := capsys.readouterr().err) and "No space left on device" in err and ".part" not in err
     assert files(tmp_path) == []  # the PNG and the .npy written before are gone too

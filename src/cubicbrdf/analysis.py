@@ -814,10 +814,15 @@ class AccuracyReport:
     def schlick_over_cubic(self, measure: str) -> float:
         """Schlick's epicentre maximum over the whole range divided by the cubic's (``"abs"`` or ``"rel"``).
 
-        One ratio of two maxima, not a per-n ratio (the cubic is exact at n = 1, 2, 3).
+        One ratio of two maxima, not a per-n ratio (the cubic is exact at n = 1, 2, 3):
+        ``inf`` when the cubic is exact over the whole range and Schlick is not,
+        ``nan`` when both are (``null`` in :meth:`to_json`).
         """
         measure = check_choice(measure, ("abs", "rel"), what="measure")
-        return self.epicentre["schlick"][measure].max / self.epicentre["cubic"][measure].max
+        schlick, cubic = self.epicentre["schlick"][measure].max, self.epicentre["cubic"][measure].max
+        if cubic == 0.0:  # the cubic is exact over the whole range (n in {1, 2, 3} only)
+            return math.inf if schlick > 0.0 else math.nan
+        return schlick / cubic
 
     def _n_out(self, value: float) -> int | float | None:
         if math.isnan(value):

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import os
-from collections.abc import Callable
-from pathlib import Path
+import math
+import re
+from typing import Any
 
-__all__ = ["Parser", "UsageError", "number", "part_path", "write_atomic"]
+__all__ = ["Parser", "UsageError", "model_spec", "number", "positive_number"]
+
+# Negative numbers argparse should take as values, not options: -1, -.5, -1e-3, -inf, -nan.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 
 
 class UsageError(Exception):
@@ -15,6 +18,14 @@ class UsageError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
+    """argparse, with usage errors raised (exit 2 in ``main``) and every negative number a value."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # argparse's own pattern misses -1e-3 and -inf (``eval --n 25 0.5 -inf`` needed ``--``);
+        # no cubicbrdf option looks like a number, so every such word is a value.
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
     def error(self, message: str):  # argparse exits 2 itself; keep its message, raise instead
         raise UsageError(f"{self.prog}: {message}")
 
@@ -28,17 +39,27 @@ def number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
 
 
-def part_path(path: Path) -> Path:
-    """The temporary name of ``path`` while it is written (keeps the extension for encoders)."""
-    return path.with_name(f".{path.stem}.part{path.suffix}")
+def positive_number(option: str, low: float, high: float) -> Any:
+    """argparse type: a finite number in ``[low, high]``, the option and bad text named."""
+    def parse(text: str) -> float:
+        value = number(text)
+        if not (math.isfinite(value) and low <= value <= high):
+            raise argparse.ArgumentTypeError(f"{option} must be within [{low:g}, {high:g}], got {text!r}")
+        return value
+    return parse
 
 
-def write_atomic(path: Path, write: Callable[[Path], object]) -> Path:
-    """Run ``write(tmp)`` and rename tmp to ``path``: a failure leaves no partial file behind."""
-    tmp = part_path(path)
+def model_spec(text: str, where: str) -> tuple[str, dict[str, Any]]:
+    """``"combined:monomial"`` -> ``("combined", {"form": "monomial"})``, checked; errors name ``where``."""
+    from ..lobes import get_model
+
+    name, sep, form = text.strip().partition(":")
+    if not name or (sep and not form):
+        raise UsageError(f"{where}: {text!r} is not a model name (MODEL or MODEL:FORM)")
     try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+        model = get_model(name)
+        options = {"form": form} if form else {}
+        model.resolve_options(options)
+    except (ValueError, TypeError) as exc:
+        raise UsageError(f"{where} {text.strip()!r}: {exc}") from None
+    return model.name, options

@@ -5,9 +5,9 @@
 Without ``--json`` the numbers are printed as a table; with it they are
 written as JSON (the shape of :meth:`cubicbrdf.analysis.AccuracyReport.to_json`).
 ``--figures DIR`` writes every figure of :data:`cubicbrdf.plotting.FIGURES`
-as PNG and SVG. Everything is computed before anything is written, and
-every file is written under a temporary name and renamed, so a failure
-leaves no partial file behind.
+as PNG and SVG. Every output path is checked before the sweep runs;
+everything is computed before anything is written, and the files are
+renamed into place together, so a failure leaves every old file as it was.
 """
 
 from __future__ import annotations
@@ -15,10 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
-import shutil
 import sys
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -33,6 +30,7 @@ from ..analysis import (
     first_n_above,
 )
 from ._common import number
+from ._outputs import Outputs
 
 __all__ = ["format_report", "register"]
 
@@ -177,48 +175,21 @@ def format_report(report: AccuracyReport) -> str:
 
 
 # ----------------------------------------------------------------------------- writing files
-def _check_output_paths(json_path: str | None, figures: str | None) -> None:
-    if json_path is not None and Path(json_path).is_dir():
-        raise ValueError(f"--json must name a file, got the directory {json_path!r}")
-    if json_path is not None and not Path(json_path).absolute().parent.is_dir():
-        raise ValueError(f"--json: the folder of {json_path!r} does not exist")
-    if figures is not None and Path(figures).exists() and not Path(figures).is_dir():
-        raise ValueError(f"--figures must name a directory, got the file {figures!r}")
-
-
-def _write_outputs(report: AccuracyReport, json_path: str | None, figures: str | None) -> list[Path]:
-    """Stage every output under a temporary name, then rename them all into place."""
-    staged: list[tuple[Path, Path]] = []
-    stage_dir: Path | None = None
-    try:
-        if figures is not None:
+def _cmd_analyze(args: argparse.Namespace) -> int:
+    with Outputs("cubicbrdf analyze") as out:
+        # both outputs are checked, and hold a temporary file, before the sweep runs
+        json_target = out.reserve(args.json, "--json") if args.json is not None else None
+        stage = out.reserve_folder(args.figures, "--figures") if args.figures is not None else None
+        report = analyze(args.n_min, args.n_max, args.n_log)
+        if stage is not None:
             from ..plotting import write_figures  # matplotlib only when figures are wanted
 
-            target = Path(figures)
-            target.mkdir(parents=True, exist_ok=True)
-            stage_dir = Path(tempfile.mkdtemp(prefix=".analyze-", dir=target))
-            staged += [(p, target / p.name) for p in write_figures(report, stage_dir)]
-        if json_path is not None:
-            target = Path(json_path)
-            tmp = target.with_name(f".{target.name}.{os.getpid()}.part")  # plain open: the umask applies
-            staged.append((tmp, target))
-            with open(tmp, "w") as fh:
-                json.dump(report.to_json(), fh, indent=1, allow_nan=False)
-                fh.write("\n")
-        for tmp, final in staged:
-            os.replace(tmp, final)
-        return [final for _, final in staged]
-    finally:
-        for tmp, _ in staged:
-            tmp.unlink(missing_ok=True)
-        if stage_dir is not None:
-            shutil.rmtree(stage_dir, ignore_errors=True)
-
-
-def _cmd_analyze(args: argparse.Namespace) -> int:
-    _check_output_paths(args.json, args.figures)
-    report = analyze(args.n_min, args.n_max, args.n_log)
-    written = _write_outputs(report, args.json, args.figures)
+            for staged in write_figures(report, stage):
+                out.adopt(staged, "--figures")
+        if json_target is not None:
+            doc = report.to_json()
+            out.write(json_target, lambda tmp: Path(tmp).write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n"))
+        written = out.commit()
     if args.json is None:
         sys.stdout.write(format_report(report))
     for path in written:

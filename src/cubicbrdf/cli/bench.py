@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from ._common import write_atomic
+from ._common import UsageError
+from ._outputs import Outputs
 
 PARTS = ("cpu", "gl", "frame")
 
@@ -64,14 +65,28 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     # Idle OpenMP workers spin by default; on a shared machine that makes
     # every parallel region wait for descheduled spinners (docs/performance.md).
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    from ..bench import BenchConfig, bench_cpu, bench_frame, bench_gl, frame_cosines, machine_info
 
     parts = PARTS if args.only is None else tuple(p.strip() for p in args.only.split(","))
     unknown = [p for p in parts if p not in PARTS]
     if unknown:
-        raise ValueError(f"--only takes {', '.join(PARTS)}, got {', '.join(unknown)}")
-    if args.json and not Path(args.json).absolute().parent.is_dir():
-        raise ValueError(f"--json: the folder of {args.json!r} does not exist")
+        raise UsageError(f"cubicbrdf bench: --only takes {', '.join(PARTS)}, got {', '.join(map(repr, unknown))}")
+    with Outputs("cubicbrdf bench") as out:
+        target = out.reserve(args.json, "--json") if args.json else None  # checked before the long run
+        doc = _run_parts(parts, args)
+        if doc is None:
+            return 1
+        print(_report(doc))
+        if target is not None:
+            out.write(target, lambda tmp: Path(tmp).write_text(json.dumps(doc, indent=1) + "\n"))
+            (path,) = out.commit()
+            print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, Any] | None:
+    """Run the asked parts; ``None`` (after one line on stderr) when only GL parts were asked and there is no GL."""
+    from ..bench import BenchConfig, bench_cpu, bench_frame, bench_gl, frame_cosines, machine_info
+
     config = BenchConfig.quick(args.size) if args.quick else BenchConfig(size=args.size or 2**22)
     doc: dict[str, Any] = {}
     renderer = None
@@ -82,6 +97,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         try:
             renderer = Renderer()
         except GLUnavailableError as exc:
+            if "cpu" not in parts:
+                print(f"cubicbrdf bench: failed: --only {','.join(parts)} needs OpenGL, and there is none ({exc})",
+                      file=sys.stderr)
+                return None
             print(f"cubicbrdf bench: no GL ({exc}); skipping gl, frame and the frame distribution", file=sys.stderr)
     try:
         gl_info = renderer.device if renderer is not None else None
@@ -107,11 +126,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     finally:
         if renderer is not None:
             renderer.release()
-    print(_report(doc))
-    if args.json:
-        path = write_atomic(Path(args.json), lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
-        print(f"wrote {path}", file=sys.stderr)
-    return 0
+    return doc
 
 
 def _size(text: str) -> int:

@@ -8,9 +8,11 @@ import sys
 import numpy as np
 
 from ..lobes import LOBE_METHODS, lobe
-from ._common import UsageError, number
+from ._common import UsageError, model_spec, number
+from ._outputs import Outputs
 
 DEMO_N = (5.0, 25.0, 100.0, 256.0)
+MAX_TABLE_N = 10_000_000  # as coefficient_table allows (about 1 GB of CSV)
 DEMO_X = (0.5, 0.9, 0.97, 0.99, 0.999, 1.0)
 
 
@@ -19,9 +21,11 @@ def _format_value(v: np.generic) -> str:
 
 
 def _cmd_eval(args: argparse.Namespace) -> int:
-    options = {} if args.k is None else {"k": args.k}
+    method, options = model_spec(args.method, "cubicbrdf eval: --method")
+    if args.k is not None:
+        options["k"] = args.k
     x = np.asarray(args.x, dtype=args.dtype)
-    values = np.atleast_1d(lobe(x, args.n, method=args.method, **options))
+    values = np.atleast_1d(lobe(x, args.n, method=method, **options))
     for xi, vi in zip(np.atleast_1d(x), values):
         print(f"{_format_value(xi)}\t{_format_value(vi)}")
     return 0
@@ -31,26 +35,32 @@ def _cmd_table(args: argparse.Namespace) -> int:
     from ..tables import TABLE_FORMATS, coefficient_table, save_table
 
     fmt = args.format
-    if fmt is None and args.output is None:
-        fmt = "csv"
-    elif fmt is None:
+    if args.output is not None:
         suffix = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
-        if suffix not in TABLE_FORMATS:
-            raise UsageError(f"cubicbrdf table: cannot tell the format from {args.output!r}; "
+        if fmt is None and suffix not in TABLE_FORMATS:
+            raise UsageError(f"cubicbrdf table: cannot tell the format from -o {args.output!r}; "
                              f"use a .csv, .json or .npy name or --format")
-        fmt = suffix
+        if fmt is not None and suffix in TABLE_FORMATS and suffix != fmt:
+            raise UsageError(f"cubicbrdf table: --format {fmt} contradicts -o {args.output!r} (a .{suffix} name)")
+        fmt = fmt or suffix
+    fmt = fmt or "csv"
     if fmt == "npy" and args.output is None:
         raise UsageError("cubicbrdf table: --format npy needs -o FILE (binary output)")
-    table = coefficient_table(args.n_max)
-    if args.output is None:
-        import tempfile
-        from pathlib import Path
+    if not 1 <= args.n_max <= MAX_TABLE_N:
+        raise UsageError(f"cubicbrdf table: --n-max must be within 1..{MAX_TABLE_N}, got {args.n_max}")
+    with Outputs("cubicbrdf table") as out:
+        target = out.reserve(args.output, "-o") if args.output is not None else None
+        table = coefficient_table(args.n_max)
+        if target is None:
+            import tempfile
+            from pathlib import Path
 
-        with tempfile.TemporaryDirectory() as tmp:
-            path = save_table(table, Path(tmp) / f"table.{fmt}", fmt)
-            sys.stdout.write(path.read_text())
-        return 0
-    path = save_table(table, args.output, fmt)
+            with tempfile.TemporaryDirectory() as tmp:
+                path = save_table(table, Path(tmp) / f"table.{fmt}", fmt)
+                sys.stdout.write(path.read_text())
+            return 0
+        out.write(target, lambda tmp: save_table(table, tmp, fmt))
+        (path,) = out.commit()
     print(f"wrote {len(table)} rows to {path}", file=sys.stderr)
     return 0
 
@@ -85,7 +95,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add this module's subcommands."""
     p = sub.add_parser("eval", help="evaluate a lobe at cosines X")
-    p.add_argument("--method", default="combined", help=f"lobe method: {', '.join(LOBE_METHODS)} (default combined)")
+    p.add_argument("--method", default="combined",
+                   help=f"lobe method: {', '.join(LOBE_METHODS)}, or METHOD:FORM such as combined:monomial (default combined)")
     p.add_argument("--n", type=number, required=True, help="specular exponent, >= 1")
     p.add_argument("--k", type=number, default=None, help="k of the power_k method")
     p.add_argument("--dtype", choices=("float32", "float64"), default="float64")

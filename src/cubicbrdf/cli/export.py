@@ -8,17 +8,19 @@ from pathlib import Path
 
 from ..glsl.export import EXPORT_FORMATS, export_source
 from ..lobes import LOBE_METHODS
-from ._common import write_atomic
+from ._outputs import Outputs
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    text = export_source(args.model, args.format, shader=args.shader, table=args.table, cosine=args.cosine)
-    if args.output is None:
-        sys.stdout.write(text)
-    else:
-        path = Path(args.output)
-        write_atomic(path, lambda tmp: tmp.write_text(text))
-        print(f"wrote {args.format} ({len(text.splitlines())} lines) to {path}", file=sys.stderr)
+    with Outputs("cubicbrdf export") as out:
+        target = out.reserve(args.output, "-o") if args.output is not None else None
+        text = export_source(args.model, args.format, shader=args.shader, table=args.table, cosine=args.cosine)
+        if target is None:
+            sys.stdout.write(text)
+            return 0
+        out.write(target, lambda tmp: Path(tmp).write_text(text))
+        (path,) = out.commit()
+    print(f"wrote {args.format} ({len(text.splitlines())} lines) to {path}", file=sys.stderr)
     return 0
 
 

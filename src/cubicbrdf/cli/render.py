@@ -3,9 +3,10 @@
 ``cubicbrdf render`` with no arguments is the main job: the default scene
 with ``exact``, ``combined`` and ``schlick`` as a labelled grid with
 difference heat maps, written to ``./cubicbrdf-render.png``, and the metrics
-printed. Every output is written to a temporary name and renamed, so a
-failure leaves nothing partial behind; all input is checked before anything
-is rendered.
+printed. Every input and every output path is checked before anything is
+rendered; the outputs are written under temporary names and renamed into
+place together (:class:`cubicbrdf.cli._outputs.Outputs`), so a failure,
+Ctrl-C or SIGTERM leaves every existing file as it was and nothing partial.
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from ._common import UsageError, number, write_atomic
+from ..render.limits import FPS_RANGE, MAX_BENCHMARK_FRAMES, MAX_FRAMES, MAX_RENDER_N
+from ._common import UsageError, model_spec, number
+from ._outputs import Outputs
 
 DEFAULT_OUTPUT = "cubicbrdf-render.png"
 DEFAULT_MODELS = ("exact", "combined", "schlick")
@@ -28,7 +31,7 @@ DEFAULT_SIZE = (640, 360)
 IMAGE_SUFFIXES = (".png",)
 ANIMATION_SUFFIXES = (".gif", ".mp4")
 FLOAT_SUFFIXES = (".npy", ".exr")
-MAX_FRAMES = 3600
+MAX_SAMPLES = 64  # what any GL implementation offers at most; the context's own limit is checked too
 
 
 def _err(message: str) -> None:
@@ -52,22 +55,13 @@ def _parse_size(text: str) -> tuple[int, int]:
 
 def _parse_models(text: str | None) -> list[tuple[str, dict[str, Any]]] | None:
     """``"exact,combined:monomial"`` -> [("exact", {}), ("combined", {"form": "monomial"})]."""
-    from ..lobes import get_model
-
     if text is None:
         return None
     specs = []
     for item in text.split(","):
-        name, _, form = item.strip().partition(":")
-        if not name:
+        if not item.strip():
             raise UsageError(f"cubicbrdf render: --models has an empty name in {text!r}")
-        try:
-            model = get_model(name)
-            options = {"form": form} if form else {}
-            model.resolve_options(options)
-        except (ValueError, TypeError) as exc:
-            raise UsageError(f"cubicbrdf render: --models {item.strip()!r}: {exc}") from None
-        spec = (model.name, options)
+        spec = model_spec(item, "cubicbrdf render: --models")
         if spec not in specs:
             specs.append(spec)
     return specs
@@ -98,24 +92,16 @@ def _mp4_backend() -> str | None:
     return None
 
 
-def _check_output(path: Path, what: str) -> None:
-    if path.exists() and path.is_dir():
-        raise UsageError(f"cubicbrdf render: {what} {str(path)!r} is a directory")
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise UsageError(f"cubicbrdf render: {what} {str(path)!r}: folder {str(parent)!r} does not exist")
+# -- writers (each writes the temporary file it is given) ------------------------------------------------
 
 
-# -- atomic writers ----------------------------------------------------------------------------------------
-
-
-def _save_png(path: Path, image: np.ndarray) -> Path:
+def _png_writer(image: np.ndarray):
     from PIL import Image
 
-    return write_atomic(path, lambda tmp: Image.fromarray(image).save(tmp, format="PNG"))
+    return lambda tmp: Image.fromarray(image).save(tmp, format="PNG")
 
 
-def _save_float(path: Path, linear: np.ndarray) -> Path:
+def _float_writer(path: Path, linear: np.ndarray):
     data = np.ascontiguousarray(linear, dtype=np.float32)
     if path.suffix.lower() == ".npy":
         def write(tmp: Path) -> None:
@@ -126,10 +112,10 @@ def _save_float(path: Path, linear: np.ndarray) -> Path:
             import imageio.v3 as iio
 
             iio.imwrite(tmp, data, extension=".exr")
-    return write_atomic(path, write)
+    return write
 
 
-def _save_animation(path: Path, frames: list[np.ndarray], fps: float) -> Path:
+def _animation_writer(path: Path, frames: list[np.ndarray], fps: float):
     def write(tmp: Path) -> None:
         if path.suffix.lower() == ".gif":
             import imageio.v3 as iio
@@ -143,17 +129,18 @@ def _save_animation(path: Path, frames: list[np.ndarray], fps: float) -> Path:
         if _mp4_backend() == "ffmpeg":
             import imageio.v2 as iio2
 
-            iio2.mimwrite(tmp, list(stack), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=1)
+            iio2.mimwrite(tmp, list(stack), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=1,
+                          ffmpeg_log_level="error")
         else:
             import imageio.v3 as iio
 
             iio.imwrite(tmp, stack, plugin="pyav", codec="libx264", fps=fps)
 
-    return write_atomic(path, write)
+    return write
 
 
-def _save_json(path: Path, doc: dict) -> Path:
-    return write_atomic(path, lambda tmp: tmp.write_text(json.dumps(doc, indent=1) + "\n"))
+def _json_writer(doc: dict):
+    return lambda tmp: Path(tmp).write_text(json.dumps(doc, indent=1) + "\n")
 
 
 # -- rendering --------------------------------------------------------------------------------------------
@@ -168,7 +155,10 @@ class _Backend:
         if kind == "gl":
             from ..render.gl import Renderer
 
-            self.renderer = Renderer(samples=samples)
+            try:
+                self.renderer = Renderer(samples=samples)
+            except ValueError as exc:  # more samples than this context offers
+                raise UsageError(f"cubicbrdf render: --samples {samples}: {exc}") from None
             self.samples = self.renderer.samples
             dev = self.renderer.device
             self.device = f"{dev['renderer']} ({dev['version']})"
@@ -234,9 +224,7 @@ def _metrics_table(metrics: dict[str, dict[str, Any]]) -> str:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from ..render.compare import compose_grid, difference_map, image_metrics, nice_ceiling
-    from ..render.scene import check_size, load_scene
-    from ..render.tonemap import TONEMAPS, check_exposure, to_srgb8
+    from ..render.tonemap import check_exposure
 
     main_job = args.scene is None and args.models is None
     models = _parse_models(",".join(DEFAULT_MODELS) if main_job else args.models)
@@ -244,14 +232,22 @@ def _cmd_render(args: argparse.Namespace) -> int:
     frames = args.frames
     if frames is not None and not (1 <= frames <= MAX_FRAMES):
         raise UsageError(f"cubicbrdf render: --frames must be within 1..{MAX_FRAMES}, got {frames}")
-    if args.samples < 1 or args.samples > 64:
-        raise UsageError(f"cubicbrdf render: --samples must be within 1..64, got {args.samples}")
-    if args.fps <= 0 or not np.isfinite(args.fps):
-        raise UsageError(f"cubicbrdf render: --fps must be > 0, got {args.fps}")
-    if args.benchmark is not None and args.benchmark < 2:
-        raise UsageError(f"cubicbrdf render: --benchmark must be >= 2 frames, got {args.benchmark}")
-    if args.n is not None and not (np.isfinite(args.n) and args.n >= 1):
-        raise UsageError(f"cubicbrdf render: --n must be a finite number >= 1, got {args.n}")
+    if not (1 <= args.samples <= MAX_SAMPLES) or args.samples & (args.samples - 1):
+        raise UsageError(f"cubicbrdf render: --samples must be a power of two within 1..{MAX_SAMPLES} "
+                         f"(1, 2, 4, ...), got {args.samples}")
+    if not (FPS_RANGE[0] <= args.fps <= FPS_RANGE[1]):  # NaN fails too
+        raise UsageError(f"cubicbrdf render: --fps must be within {FPS_RANGE[0]:g}..{FPS_RANGE[1]:g}, got {args.fps:g}")
+    if args.fps != 25.0 and frames is None:
+        raise UsageError("cubicbrdf render: --fps is the frame rate of a turntable; it needs --frames")
+    if args.benchmark is not None:
+        if not (2 <= args.benchmark <= MAX_BENCHMARK_FRAMES):
+            raise UsageError(f"cubicbrdf render: --benchmark must be within 2..{MAX_BENCHMARK_FRAMES} frames, "
+                             f"got {args.benchmark}")
+        if frames is not None:
+            raise UsageError("cubicbrdf render: --benchmark times still frames; it does not go with --frames")
+    if args.n is not None and not (np.isfinite(args.n) and 1 <= args.n <= MAX_RENDER_N):
+        raise UsageError(f"cubicbrdf render: --n must be a finite number within 1..{MAX_RENDER_N:g} (beyond it "
+                         f"the lobe is a mirror at float32), got {args.n:g}")
     if args.exposure is not None:
         try:
             check_exposure(args.exposure)
@@ -271,7 +267,6 @@ def _cmd_render(args: argparse.Namespace) -> int:
                              "PyAV (pip install av), and neither is installed; write a .gif instead")
         if args.float_out or args.metrics:
             raise UsageError("cubicbrdf render: --float-out and --metrics describe one image; they do not go with --frames")
-    _check_output(output, "-o")
     float_out = Path(args.float_out) if args.float_out else None
     if float_out is not None:
         if float_out.suffix.lower() not in FLOAT_SUFFIXES:
@@ -279,12 +274,22 @@ def _cmd_render(args: argparse.Namespace) -> int:
         if float_out.suffix.lower() == ".exr" and not _exr_writable():
             raise UsageError("cubicbrdf render: --float-out .exr: imageio has no OpenEXR writer here (it needs its "
                              "freeimage or opencv plugin); write FILE.npy instead (float32, H x W x 3, linear RGB)")
-        _check_output(float_out, "--float-out")
     metrics_path = Path(args.metrics) if args.metrics else None
-    if metrics_path is not None:
-        if metrics_path.suffix.lower() != ".json":
-            raise UsageError(f"cubicbrdf render: --metrics {str(metrics_path)!r} must end in .json")
-        _check_output(metrics_path, "--metrics")
+    if metrics_path is not None and metrics_path.suffix.lower() != ".json":
+        raise UsageError(f"cubicbrdf render: --metrics {str(metrics_path)!r} must end in .json")
+    with Outputs("cubicbrdf render") as out:
+        return _render_into(out, args, main_job, models, width, height, frames, output, float_out, metrics_path)
+
+
+def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
+                 frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
+    from ..render.compare import compose_grid, difference_map, image_metrics, nice_ceiling
+    from ..render.limits import check_render_exponents
+    from ..render.scene import check_size, load_scene
+    from ..render.tonemap import TONEMAPS, to_srgb8
+
+    # every output path is checked (and a temporary file held beside it) before anything is loaded
+    output_target = out.reserve(output, "-o")
 
     # what to render: the listed models (or the scene's own materials), plus exact when compared
     shown: list[tuple[str | None, dict[str, Any]]] = models if models is not None else [(None, {})]
@@ -297,8 +302,17 @@ def _cmd_render(args: argparse.Namespace) -> int:
         renders.insert(0, ("exact", {}))
     panels = renders if grid else shown
     compare_to_exact = [spec for spec in shown if spec != ("exact", {})]
+    float_targets: list[tuple[Path, str]] = []
+    if float_out is not None:
+        names = [(float_out, _label(*shown[0]))] if len(shown) == 1 else [
+            (float_out.with_name(f"{float_out.stem}-{_label(*s).replace(':', '-')}{float_out.suffix}"), _label(*s))
+            for s in shown]
+        float_targets = [(out.reserve(path, "--float-out"), label) for path, label in names]
+    metrics_target = out.reserve(metrics_path, "--metrics") if metrics_path is not None else None
 
     scene = load_scene(args.scene if args.scene is not None else "default")
+    check_render_exponents(scene.with_overrides(None, args.n),
+                           None if args.scene is None else f"cubicbrdf render: --scene {args.scene!r}")
     tonemap = args.tonemap if args.tonemap is not None else scene.tonemap
     exposure = args.exposure if args.exposure is not None else scene.exposure
     if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices
@@ -313,7 +327,6 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise UsageError(f"cubicbrdf render: --size {args.size}: {exc}") from None
 
     backend = _open_backend(args.backend, scene, args.samples)
-    written: list[Path] = []
     try:
         def scene_for(spec: tuple[str | None, dict[str, Any]], camera=None):
             model, options = spec
@@ -356,14 +369,10 @@ def _cmd_render(args: argparse.Namespace) -> int:
             if args.benchmark:
                 bench = _benchmark(backend, scene_for(shown[0]), width, height, args.benchmark)
                 bench["cold_ms"] = times[_label(*shown[0])]  # its first render above: compiles, uploads
-            written.append(_save_png(output, out_image))
-            if float_out is not None:
-                targets = [(float_out, _label(*shown[0]))] if len(shown) == 1 else [
-                    (float_out.with_name(f"{float_out.stem}-{_label(*s).replace(':', '-')}{float_out.suffix}"), _label(*s))
-                    for s in shown]
-                for path, label in targets:
-                    written.append(_save_float(path, linear[label]))
-            if metrics_path is not None:
+            out.write(output_target, _png_writer(out_image))
+            for path, label in float_targets:
+                out.write(path, _float_writer(path, linear[label]))
+            if metrics_target is not None:
                 doc = {
                     "scene": scene.name, "size": [width, height], "backend": backend.kind, "device": backend.device,
                     "samples": backend.samples, "tonemap": tonemap, "exposure": exposure, "n": args.n,
@@ -372,7 +381,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
                 }
                 if bench is not None:
                     doc["benchmark"] = bench
-                written.append(_save_json(metrics_path, doc))
+                out.write(metrics_target, _json_writer(doc))
         else:
             from rich.console import Console
             from rich.progress import Progress
@@ -390,14 +399,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
                         result = compose(result, vmax)
                     images.append(result)
                     progress.advance(task)
-            written.append(_save_animation(output, images, args.fps))
+            out.write(output_target, _animation_writer(output, images, args.fps))
             metrics = {}
-    except BaseException:
-        for path in written:  # all or nothing
-            path.unlink(missing_ok=True)
-        raise
     finally:
         backend.close()
+    written = out.commit()  # all outputs together, or none
 
     for path in written:
         print(f"wrote {path.resolve()}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["GL_INSTALL_HINT", "GLUnavailableError", "create_context", "describe_context"]
+__all__ = ["GL_INSTALL_HINT", "GLUnavailableError", "create_context", "describe_context", "supported_samples"]
 
 GL_INSTALL_HINT = (
     "cubicbrdf renders headless through EGL; on Debian/Ubuntu install Mesa's software "
@@ -61,3 +61,18 @@ def describe_context(ctx: Any) -> dict[str, str]:
         "vendor": str(info.get("GL_VENDOR", "")),
         "version": str(info.get("GL_VERSION", "")),
     }
+
+
+def supported_samples(ctx: Any) -> int:
+    """The most MSAA samples a pixel ``ctx`` can render float colour and depth with (1 = none).
+
+    The smaller of ``GL_MAX_SAMPLES``, ``GL_MAX_COLOR_TEXTURE_SAMPLES`` and
+    ``GL_MAX_DEPTH_TEXTURE_SAMPLES`` where the context reports them; moderngl
+    accepts only powers of two up to it.
+    """
+    limits = [int(getattr(ctx, "max_samples", 1) or 1)]
+    info = getattr(ctx, "info", {}) or {}
+    for key in ("GL_MAX_COLOR_TEXTURE_SAMPLES", "GL_MAX_DEPTH_TEXTURE_SAMPLES"):
+        if info.get(key):
+            limits.append(int(info[key]))
+    return max(1, min(limits))

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..glsl import library_source, shader_lobe, shader_uniforms
-from .context import create_context, describe_context
+from .context import create_context, describe_context, supported_samples
 from .meshes import Mesh, sphere_proxy_mesh
 from .scene import MAX_LIGHTS, Material, Scene, Sphere, check_size
 
@@ -95,8 +95,10 @@ class Renderer:
         :class:`~cubicbrdf.render.context.GLUnavailableError` when there is
         none) and own it.
     samples : int, default 4
-        MSAA samples a pixel; 1 turns multisampling off. Capped at the
-        context's maximum (:attr:`samples` holds what is used).
+        MSAA samples a pixel: a power of two (1 turns multisampling off) no
+        larger than the context's maximum (``ctx.max_samples``; 4 on
+        llvmpipe). Anything else is a ``ValueError`` naming the value and
+        what the context supports; nothing is silently reduced.
 
     Examples
     --------
@@ -110,10 +112,18 @@ class Renderer:
     def __init__(self, ctx: Any = None, *, samples: int = 4) -> None:
         if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
             raise ValueError(f"samples must be an integer >= 1, got {samples!r}")
+        if samples & (samples - 1):
+            raise ValueError(f"samples must be a power of two (1, 2, 4, ...), got {samples}")
         self._owns_ctx = ctx is None
         self.ctx = create_context() if ctx is None else ctx
-        max_samples = int(getattr(self.ctx, "max_samples", 1) or 1)
-        self.samples = int(min(samples, max_samples))
+        max_samples = supported_samples(self.ctx)
+        if samples > max_samples:
+            device = describe_context(self.ctx)["renderer"]
+            if self._owns_ctx:
+                self.ctx.release()
+            raise ValueError(f"samples={samples}: this OpenGL context ({device}) supports at most {max_samples} "
+                             "samples a pixel")
+        self.samples = int(samples)
         self._programs: dict[tuple[str, bool], Any] = {}
         self._meshes: dict[Any, tuple[Mesh, Any, Any]] = {}
         self._vaos: dict[tuple[tuple[str, bool], Any], Any] = {}

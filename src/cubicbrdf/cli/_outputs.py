@@ -1,0 +1,234 @@
+"""All-or-nothing output files for the subcommands.
+
+A command that writes files declares every one of them *before* it computes
+anything (:meth:`Outputs.reserve`): each is checked (not a folder, its
+folder exists, it is a regular file or does not exist yet) and a hidden
+temporary file is created beside it, which proves the folder is writable.
+The command then writes each output to its temporary name and, when all of
+them are written, :meth:`Outputs.commit` renames them into place together.
+
+Guarantees (docs/reliability.md):
+
+- A failure, SIGINT or SIGTERM before the commit leaves every pre-existing
+  file byte for byte as it was, and no temporary file behind.
+- The commit renames the files with SIGINT and SIGTERM blocked. A signal
+  that came while the outputs were written makes the commit roll back; one
+  that comes during the renames is handled right after them. If a rename
+  fails, the files already renamed are put back (old contents restored from
+  hard links taken just before).
+- A symbolic link given as an output is written *through*: its target is
+  replaced and the link stays. FIFOs, devices and sockets are refused (exit
+  2): cubicbrdf writes regular files only, and never replaces a special file.
+- A new file gets the mode ``0o666 & ~umask``; a replaced file keeps its mode.
+
+SIGKILL and power loss are out of scope (no fsync).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import stat
+import tempfile
+import threading
+from collections.abc import Callable
+from pathlib import Path
+
+from ._common import UsageError
+
+__all__ = ["Outputs"]
+
+_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _kind(mode: int) -> str:
+    if stat.S_ISFIFO(mode):
+        return "a FIFO"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+class _Entry:
+    __slots__ = ("final", "tmp", "backup", "mode", "shown", "option")
+
+    def __init__(self, final: Path, tmp: Path, mode: int, shown: Path, option: str) -> None:
+        self.final, self.tmp, self.mode, self.shown, self.option = final, tmp, mode, shown, option
+        self.backup: Path | None = None
+
+
+class Outputs:
+    """The output files of one command, written together or not at all.
+
+    Parameters
+    ----------
+    prog : str
+        The command's name for messages (``"cubicbrdf render"``).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> with Outputs("demo") as out:
+    ...     a = out.reserve(folder / "a.txt", "-o")
+    ...     _ = out.write(a, lambda tmp: tmp.write_text("A"))
+    ...     written = out.commit()
+    >>> [p.name for p in written], (folder / "a.txt").read_text()
+    (['a.txt'], 'A')
+    """
+
+    def __init__(self, prog: str) -> None:
+        self.prog = prog
+        self._entries: dict[Path, _Entry] = {}
+        self._dirs: list[Path] = []
+        self._committed = False
+
+    # -- declaring ------------------------------------------------------------------------------------
+    def reserve(self, path: str | os.PathLike, option: str) -> Path:
+        """Check ``path`` as the value of ``option`` and hold a temporary file beside it.
+
+        Returns the path to pass to :meth:`write` (the link's target when
+        ``path`` is a symbolic link). Raises :class:`UsageError` (exit 2)
+        naming ``option`` and ``path`` when it cannot be written.
+        """
+        shown = Path(path)
+        where = f"{self.prog}: {option} {str(shown)!r}"
+        if str(shown) in ("", ".") or shown.name in ("", ".", ".."):
+            raise UsageError(f"{where}: not a file name")
+        final = Path(os.path.realpath(shown))  # through symbolic links, to the file they name
+        try:
+            st = os.stat(final)
+        except FileNotFoundError:
+            st = None
+        except OSError as exc:
+            raise UsageError(f"{where}: {exc.strerror}") from None
+        if st is not None:
+            if stat.S_ISDIR(st.st_mode):
+                raise UsageError(f"{where} is a directory")
+            if not stat.S_ISREG(st.st_mode):
+                raise UsageError(f"{where} is {_kind(st.st_mode)}; cubicbrdf writes regular files only")
+        if final in self._entries:
+            raise UsageError(f"{where}: the same file is already the output of {self._entries[final].shown}")
+        folder = final.parent
+        if not folder.is_dir():
+            raise UsageError(f"{where}: folder {str(shown.parent)!r} does not exist")
+        mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask()
+        try:
+            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{final.stem}.", suffix=f".part{final.suffix}")
+        except OSError as exc:
+            raise UsageError(f"{where}: cannot write in folder {str(folder)!r} ({exc.strerror})") from None
+        os.close(fd)
+        self._entries[final] = _Entry(final, Path(tmp), mode, shown, option)
+        return final
+
+    def reserve_folder(self, folder: str | os.PathLike, option: str) -> Path:
+        """Check ``folder`` (created if missing) and return a hidden staging folder inside it.
+
+        Files written into the staging folder are committed to ``folder``
+        under the same names by :meth:`adopt`.
+        """
+        target = Path(folder)
+        where = f"{self.prog}: {option} {str(target)!r}"
+        if target.exists() and not target.is_dir():
+            raise UsageError(f"{where} must name a directory, got a file")
+        try:
+            target.mkdir(parents=True, exist_ok=True)
+            stage = Path(tempfile.mkdtemp(prefix=".cubicbrdf-", dir=target))
+        except OSError as exc:
+            raise UsageError(f"{where}: cannot write there ({exc.strerror})") from None
+        self._dirs.append(stage)
+        return stage
+
+    def adopt(self, staged: Path, option: str) -> Path:
+        """Take a file written in a staging folder as an output of the folder above it."""
+        final = self.reserve(staged.parent.parent / staged.name, option)
+        os.replace(staged, self._entries[final].tmp)
+        return final
+
+    # -- writing --------------------------------------------------------------------------------------
+    def temporary(self, final: Path) -> Path:
+        """The temporary file that stands for ``final`` until the commit."""
+        return self._entries[final].tmp
+
+    def write(self, final: Path, write: Callable[[Path], object]) -> Path:
+        """Run ``write(tmp)`` for the reserved output ``final``.
+
+        An ``OSError`` (disk full, say) is raised again naming the option and
+        the path the user gave, not the temporary name.
+        """
+        entry = self._entries[final]
+        try:
+            write(entry.tmp)
+        except OSError as exc:
+            raise OSError(exc.errno, f"{self.prog}: {entry.option} {str(entry.shown)!r}: "
+                                     f"{exc.strerror or type(exc).__name__}") from None
+        return final
+
+    # -- committing -----------------------------------------------------------------------------------
+    def commit(self) -> list[Path]:
+        """Rename every temporary file into place, all or none; return the paths as the user gave them."""
+        entries = list(self._entries.values())
+        block = threading.current_thread() is threading.main_thread()
+        if block:
+            signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+        done: list[_Entry] = []
+        try:
+            if block and signal.sigpending() & _SIGNALS:
+                return []  # interrupted while writing: roll back; the signal is handled on unblock
+            for entry in entries:
+                os.chmod(entry.tmp, entry.mode)
+            try:
+                for entry in entries:
+                    if entry.final.exists():
+                        entry.backup = entry.tmp.with_name(entry.tmp.name + ".old")
+                        try:
+                            os.link(entry.final, entry.backup)
+                        except OSError:  # no hard links on this file system: a copy
+                            shutil.copy2(entry.final, entry.backup)
+                    os.replace(entry.tmp, entry.final)
+                    done.append(entry)
+            except BaseException:
+                for entry in reversed(done):
+                    if entry.backup is not None:
+                        os.replace(entry.backup, entry.final)
+                    else:
+                        entry.final.unlink(missing_ok=True)
+                raise
+            self._committed = True
+            return [entry.shown for entry in entries]
+        finally:
+            self._cleanup()
+            if block:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+
+    def _cleanup(self) -> None:
+        for entry in self._entries.values():
+            entry.tmp.unlink(missing_ok=True)
+            if entry.backup is not None:
+                entry.backup.unlink(missing_ok=True)
+        for stage in self._dirs:
+            for child in stage.iterdir() if stage.is_dir() else ():
+                child.unlink(missing_ok=True)
+            try:
+                stage.rmdir()
+            except OSError:
+                pass
+        self._entries.clear()
+        self._dirs.clear()
+
+    def __enter__(self) -> Outputs:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._cleanup()  # nothing committed: every old file stays as it was
