@@ -400,3 +400,46 @@ def test_power_k_above_its_bound_is_a_value_error():
     for bad in (MAX_K * 10, 1e300):
         with pytest.raises(ValueError, match=r"k must be .*<= 1e\+12, got (1e\+300|1e\+13|10000000000000\.0)"):
             lobe(0.5, 25, "power_k", k=bad)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_derivative_is_zero_outside_0_1_and_one_sided_at_the_ends(method):
+    # lobe_derivative(1.5, 25, "exact") returned 25 though the clamped lobe is flat there.
+    n = 25.0
+    x = np.array([-np.inf, -2.0, -1e-300, -0.0, 0.0, 0.5, 1.0, 1.0 + 1e-15, 1.5, np.inf, np.nan])
+    d = lobe_derivative(x, n, method)
+    inside = lobe_derivative(np.array([0.0, 0.5, 1.0]), n, method)
+    assert np.all(d[[0, 1, 2, 7, 8, 9]] == 0) and not np.any(np.signbit(d[[0, 1, 2, 7, 8, 9]])), d
+    assert d[3] == d[4] == inside[0]  # x = 0: the one-sided derivative from inside [0, 1]
+    assert d[5] == inside[1] and d[6] == inside[2]  # x = 1 likewise
+    assert np.isnan(d[10])
+    assert lobe_derivative(1.5, n, method) == 0 and lobe_derivative(-0.5, n, method) == 0
+    fn = getattr(cubicbrdf.lobes, f"{method}_lobe_derivative", None)
+    if fn is not None:
+        assert fn(1.5, n) == 0 and fn(-0.5, n) == 0
+
+
+@pytest.mark.parametrize("method", ["combined", "exact", "power_k", "rational4"])
+@pytest.mark.parametrize("func", [lobe, lobe_derivative])
+def test_masked_arrays_keep_their_mask(method, func):
+    x = np.ma.masked_array([0.5, 0.9, np.nan, 1.0], mask=[True, False, True, False])
+    out = func(x, 25, method)
+    assert isinstance(out, np.ma.MaskedArray)
+    assert out.mask.tolist() == [True, False, True, False]
+    assert np.array_equal(out.compressed(), func(np.array([0.9, 1.0]), 25, method))
+    # a masked n (its masked entries may hold anything, even invalid exponents)
+    n = np.ma.masked_array([25.0, -1.0, np.nan], mask=[False, True, True])
+    out = func(np.float32(0.9), n, method)
+    assert isinstance(out, np.ma.MaskedArray) and out.dtype == np.float32
+    assert out.mask.tolist() == [False, True, True]
+    assert out[0] == func(np.float32(0.9), 25.0, method)
+    large = np.ma.masked_array(np.linspace(0, 1, 1 << 17), mask=np.arange(1 << 17) % 3 == 0)
+    got = func(large, 25, method) if func is lobe_derivative else func(large, 25, method, backend="numba")
+    assert np.array_equal(got.mask, large.mask)
+
+
+def test_masked_arrays_of_the_model_functions_keep_their_mask():
+    x = np.ma.masked_array([0.5, 0.9], mask=[True, False])
+    for fn in (combined_lobe, cubic_lobe, exact_lobe, power_k_lobe, schlick_lobe, sg_lobe, tail_lobe):
+        out = fn(x, 25)
+        assert isinstance(out, np.ma.MaskedArray) and out.mask.tolist() == [True, False], fn

@@ -10,13 +10,22 @@ Every public function of cubicbrdf that takes a cosine ``x`` or an exponent
   NaN.
 - ``n``: a finite real number >= 1 (the paper's domain), or an array of them;
   held in float64 because coefficients are always derived in float64.
+- Masked arrays (``numpy.ma``): the lobe functions (:func:`keeps_masks`)
+  evaluate the data under the mask as if it were valid and return a masked
+  array with the broadcast mask of ``x`` and ``n``; everywhere else (these
+  checks, coefficients, geometry) a masked array is a TypeError rather than
+  having its mask dropped silently.
+- Derivatives are those of the clamped lobe: 0 for x < 0 and x > 1
+  (:func:`zero_outside`); at exactly 0 and 1 the one-sided derivative from
+  inside [0, 1].
 - Method names are normalised once (case, surrounding blanks, ``-`` for
   ``_``); unknown names and unknown keyword options are errors.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import functools
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -28,10 +37,12 @@ __all__ = [
     "check_options",
     "check_positive_int",
     "finish",
+    "keeps_masks",
     "normalise_name",
     "prepare",
     "to_dtype",
     "to_dtype_as_written",
+    "zero_outside",
 ]
 
 
@@ -40,6 +51,11 @@ def _describe(value: Any) -> str:
 
 
 def _real_array(value: Any, name: str) -> np.ndarray:
+    if isinstance(value, np.ma.MaskedArray):
+        raise TypeError(
+            f"{name} must not be a masked array here (its mask would be lost), got {_describe(value)}; "
+            "the lobe functions keep masks, pass the data (numpy.ma.getdata) elsewhere"
+        )
     try:
         arr = np.asarray(value)
     except Exception as exc:  # ragged lists and the like
@@ -144,6 +160,57 @@ def prepare(x: Any, n: Any) -> tuple[np.ndarray, np.ndarray, bool]:
     xa = as_cosine(x)
     na = as_exponent(n)
     return xa, na, (xa.ndim == 0 and na.ndim == 0)
+
+
+def zero_outside(x: Any, derivative: Any) -> np.ndarray:
+    """A derivative of the clamped lobe: 0 where the (validated, unclamped) ``x`` is < 0 or > 1.
+
+    At x = 0 and x = 1 exactly the one-sided derivative from inside [0, 1] is
+    kept; NaN stays NaN.
+
+    Examples
+    --------
+    >>> zero_outside([-1.0, 0.0, 1.0, 1.5], np.array([3.0, 3.0, 3.0, 3.0]))
+    array([0., 3., 3., 0.])
+    """
+    d = np.asarray(derivative)
+    xr = np.asarray(x)
+    return np.where((xr < 0) | (xr > 1), d.dtype.type(0), d)
+
+
+def keeps_masks(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Decorator for a lobe function ``func(x, n, ...)``: a masked ``x`` or ``n`` gives a masked result.
+
+    The masked entries are replaced by valid values (x = 1, n = 1) before
+    evaluation, so whatever they hold (NaN, n < 1) raises nothing; the
+    result carries the broadcast mask of ``x`` and ``n``. Unmasked input
+    passes straight through.
+
+    Examples
+    --------
+    >>> f = keeps_masks(lambda x, n: as_cosine(x) * as_exponent(n))
+    >>> f(np.ma.masked_array([0.5, 2.0], mask=[False, True]), 2.0)
+    masked_array(data=[1.0, --],
+                 mask=[False,  True],
+           fill_value=1e+20)
+    """
+
+    @functools.wraps(func)
+    def wrapper(x: Any, n: Any, *args: Any, **kwargs: Any) -> Any:
+        x_masked, n_masked = isinstance(x, np.ma.MaskedArray), isinstance(n, np.ma.MaskedArray)
+        if not (x_masked or n_masked):
+            return func(x, n, *args, **kwargs)
+        mask = np.ma.getmaskarray(x) | np.ma.getmaskarray(n)
+        xd = np.ma.getdata(x).copy() if x_masked else x
+        nd = np.ma.getdata(n).copy() if n_masked else n
+        if x_masked and np.ma.getmaskarray(x).any():
+            xd[np.ma.getmaskarray(x)] = 1
+        if n_masked and np.ma.getmaskarray(n).any():
+            nd[np.ma.getmaskarray(n)] = 1
+        out = np.asarray(func(xd, nd, *args, **kwargs))
+        return np.ma.masked_array(out, mask=np.broadcast_to(mask, out.shape).copy())
+
+    return wrapper
 
 
 def finish(out: np.ndarray, scalar: bool) -> Any:

@@ -30,7 +30,17 @@ from typing import Any
 import numpy as np
 
 from .. import kernels as _kernels  # light: imports numba only when a kernel is loaded
-from .._checks import _real_array, as_cosine, as_exponent, check_choice, check_options, finish, prepare
+from .._checks import (
+    _real_array,
+    as_cosine,
+    as_exponent,
+    check_choice,
+    check_options,
+    finish,
+    keeps_masks,
+    prepare,
+    zero_outside,
+)
 from . import combined, cubic, exact, lagarde2012, power_k, rational4, schlick1994, tail
 from ._forms import check_form
 from .combined import combined_lobe, combined_lobe_derivative
@@ -195,15 +205,22 @@ def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) ->
         return None
 
 
+@keeps_masks
 def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **options: Any) -> Any:
     r"""Evaluate a specular lobe :math:`f(x; n)` by method name.
 
     Parameters
     ----------
     x : array_like
-        Cosine: N.H (Blinn) or R.V (Phong). Clamped to [0, 1]; NaN stays NaN.
+        Cosine: N.H (Blinn) or R.V (Phong), any real values (ints, float16,
+        float32, float64, ...). Clamped to [0, 1] (-0.0 and -inf give +0.0,
+        +inf gives 1); NaN stays NaN. A ``numpy.ma`` masked array gives a
+        masked result with the same mask. Strings, objects, complex, ragged
+        lists: TypeError naming ``x``.
     n : float or array_like
-        Specular exponent, finite and >= 1; broadcasts against ``x``.
+        Specular exponent, finite and >= 1 (up to float64's largest value);
+        broadcasts against ``x`` (ValueError if it cannot). NaN, inf, n < 1:
+        ValueError naming ``n`` and showing the value; non-real: TypeError.
     method : str, default "combined"
         One of :data:`LOBE_METHODS` (the paper's combined function by default).
     backend : {"auto", "numpy", "numba"}, default "auto"
@@ -225,6 +242,11 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
     -------
     numpy.ndarray or numpy scalar
         Shape ``broadcast(x, n)``, dtype ``numpy.result_type(x, 1.0)``.
+        The whole-lobe methods (all but the pieces ``cubic`` and ``tail``)
+        stay within [0, 1] in their stable forms, are exactly +0 at x = 0
+        (``sg``: :math:`e^{-n}`) and 1 at x = 1, for every valid n, with no
+        RuntimeWarning. The paper's monomial forms overflow to inf/NaN where
+        their coefficients exceed the dtype (documented in their modules).
 
     References
     ----------
@@ -261,6 +283,7 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
     return finish(model.value(xa, na, **resolved), scalar)
 
 
+@keeps_masks
 def lobe_derivative(
     x: Any, n: Any, method: str = "combined", backend: str = "auto", **options: Any
 ) -> Any:
@@ -270,10 +293,18 @@ def lobe_derivative(
     no compiled kernels: ``backend`` "auto" and "numpy" both use numpy, and
     "numba" raises ValueError.
 
+    It is the derivative of the clamped lobe :math:`f(\mathrm{clamp}(x))`:
+    0 for x < 0 and x > 1 (where the clamped lobe is flat); at exactly
+    x = 0 and x = 1 the one-sided derivative from inside [0, 1]
+    (:math:`f'(0^+)`, :math:`f'(1^-)`), the same for every method; NaN stays
+    NaN. Masked arrays keep their mask.
+
     Examples
     --------
     >>> float(lobe_derivative(1.0, 25, method="exact"))
     25.0
+    >>> float(lobe_derivative(1.5, 25, method="exact"))  # clamped: flat beyond 1
+    0.0
     """
     model = get_model(method)
     resolved = model.resolve_options(options)
@@ -283,4 +314,4 @@ def lobe_derivative(
             "valid backends for lobe_derivative: 'auto', 'numpy'"
         )
     xa, na, scalar = prepare(x, n)
-    return finish(model.derivative(xa, na, **resolved), scalar)
+    return finish(zero_outside(x, model.derivative(xa, na, **resolved)), scalar)

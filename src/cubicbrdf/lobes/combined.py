@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
 from ..coefficients import split_point
 from . import cubic, tail
 from ._forms import check_form
@@ -48,6 +48,7 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
     return out.astype(x.dtype, copy=False)
 
 
+@keeps_masks
 def combined_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     r"""The paper's combined lobe: cubic where :math:`x \ge q`, rational tail below.
 
@@ -79,6 +80,7 @@ def combined_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     return finish(_value(x, n, form), scalar)
 
 
+@keeps_masks
 def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     r"""Derivative of :func:`combined_lobe` (continuous: the pieces' slopes agree at q).
 
@@ -88,5 +90,5 @@ def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     23.857
     """
     form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n, form), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype, to_dtype_as_written
+from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients
 from ._forms import check_form
 
@@ -72,6 +72,7 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
         return (1 + t * (h1 + t * h2)) - x * inv_s * (h1 + 2 * t * h2)
 
 
+@keeps_masks
 def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     r"""The paper's cubic :math:`f(x) = a x^3 + b x^2 + c x + d`, meant for :math:`x \ge q`.
 
@@ -101,6 +102,7 @@ def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     return finish(_value(x, n, form), scalar)
 
 
+@keeps_masks
 def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     r"""Derivative :math:`f'(x) = 3 a x^2 + 2 b x + c` of :func:`cubic_lobe`.
 
@@ -112,5 +114,5 @@ def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     True
     """
     form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n, form), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
@@ -31,6 +31,7 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return nd * np.power(x, nd - 1)
 
 
+@keeps_masks
 def exact_lobe(x: Any, n: Any) -> Any:
     r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
 
@@ -55,6 +56,7 @@ def exact_lobe(x: Any, n: Any) -> Any:
     return finish(_value(x, n), scalar)
 
 
+@keeps_masks
 def exact_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
 
@@ -63,5 +65,5 @@ def exact_lobe_derivative(x: Any, n: Any) -> Any:
     >>> float(exact_lobe_derivative(0.5, 2))
     1.0
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n)), scalar)

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
 
@@ -32,6 +32,7 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return to_dtype(n, x.dtype) * _value(x, n)
 
 
+@keeps_masks
 def sg_lobe(x: Any, n: Any) -> Any:
     r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
 
@@ -51,6 +52,7 @@ def sg_lobe(x: Any, n: Any) -> Any:
     return finish(_value(x, n), scalar)
 
 
+@keeps_masks
 def sg_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
 
@@ -59,5 +61,5 @@ def sg_lobe_derivative(x: Any, n: Any) -> Any:
     >>> float(sg_lobe_derivative(1.0, 10))
     10.0
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n)), scalar)

@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_exponent, finish, prepare, to_dtype
+from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
 
 __all__ = ["DEFAULT_K", "MAX_K", "POW_MAX_K", "power_k_lobe", "power_k_lobe_derivative"]
 
@@ -111,6 +111,7 @@ def _check_k(k: Any) -> float:
     return float(k)
 
 
+@keeps_masks
 def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     r"""Power-k lobe :math:`\cos^k(\sqrt{n/k} \arccos x)`, zero past :math:`\pi/2`.
 
@@ -137,6 +138,7 @@ def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     return finish(_value(x, n, k), scalar)
 
 
+@keeps_masks
 def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     r"""Derivative :math:`k c \cos^{k-1}(c\delta) \sin(c\delta) / \sin\delta`, :math:`c = \sqrt{n/k}`.
 
@@ -146,5 +148,5 @@ def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     25.0
     """
     k = _check_k(k)
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n, k), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n, k)), scalar)

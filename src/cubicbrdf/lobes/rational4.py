@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
 from ..coefficients import rational4_coefficients
 
 __all__ = ["rational4_lobe", "rational4_lobe_derivative"]
@@ -55,9 +55,10 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
         p4 = (p * p) ** 2
         # f = x P^-4, dt/dx = -1/s: f' = P^-4 + 4 x P' / (s P^5)
         out = (1 + 4 * x * inv_s * dp_dt / p) / p4
-    return np.where(np.isfinite(p4), out, 0).astype(x.dtype, copy=False)
+    return np.where(np.isinf(p4), 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
 
 
+@keeps_masks
 def rational4_lobe(x: Any, n: Any) -> Any:
     r"""The ``rational4`` lobe :math:`x / (1 + a t + b t^2 + c t^3)^4`, :math:`t = (1 - x)/s`.
 
@@ -91,6 +92,7 @@ def rational4_lobe(x: Any, n: Any) -> Any:
     return finish(_value(x, n), scalar)
 
 
+@keeps_masks
 def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = P^{-4} + 4 x P'(t) / (s P^5)` of :func:`rational4_lobe`.
 
@@ -99,5 +101,5 @@ def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     >>> round(float(rational4_lobe_derivative(1.0, 25)), 3)
     25.085
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n)), scalar)

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
 
@@ -36,6 +36,7 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return to_dtype(n, x.dtype) / (d * d)
 
 
+@keeps_masks
 def schlick_lobe(x: Any, n: Any) -> Any:
     r"""Schlick's lobe :math:`f(x) = x / (n - n x + x)`.
 
@@ -60,6 +61,7 @@ def schlick_lobe(x: Any, n: Any) -> Any:
     return finish(_value(x, n), scalar)
 
 
+@keeps_masks
 def schlick_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = n / (n - n x + x)^2` of :func:`schlick_lobe`.
 
@@ -68,5 +70,5 @@ def schlick_lobe_derivative(x: Any, n: Any) -> Any:
     >>> float(schlick_lobe_derivative(1.0, 7))
     7.0
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n)), scalar)

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, prepare, to_dtype, to_dtype_as_written
+from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
 from ..coefficients import tail_coefficients, tail_stable_coefficients
 from ._forms import check_form
 
@@ -54,6 +54,7 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
         return A / (d * d)
 
 
+@keeps_masks
 def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     r"""The paper's rational tail :math:`g(x) = x / (A - B x)`, meant for :math:`x < q`.
 
@@ -79,6 +80,7 @@ def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
     return finish(_value(x, n, form), scalar)
 
 
+@keeps_masks
 def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     r"""Derivative :math:`g'(x) = A / (A - B x)^2` of :func:`tail_lobe`.
 
@@ -88,5 +90,5 @@ def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     1.0
     """
     form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_derivative(x, n, form), scalar)
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
