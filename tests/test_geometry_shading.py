@@ -93,3 +93,39 @@ def test_bad_shading_parameters(kw):
 def test_non_numeric_shading_parameters_are_type_errors_naming_them(kw):
     with pytest.raises(TypeError, match=next(iter(kw))):
         shade([0, 0, 1], [0, 0, 1], [0, 0, 1], 5, **kw)
+
+
+@pytest.mark.parametrize("bad", [[np.inf, 0, 1], [np.nan, 0, 1], [0, -np.inf, 1]])
+@pytest.mark.parametrize("arg", ["normal", "to_light", "to_viewer"])
+def test_non_finite_directions_are_value_errors_naming_the_argument(bad, arg):
+    # shade([inf, 0, 1], ...) returned NaN with a RuntimeWarning
+    import warnings
+
+    dirs = {"normal": [0, 0, 1], "to_light": [0, 0, 1], "to_viewer": [0, 0, 1], arg: bad}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=rf"{arg} must be finite.*(inf|nan)"):
+            shade(dirs["normal"], dirs["to_light"], dirs["to_viewer"], 25)
+        with pytest.raises(ValueError, match=rf"{arg} must be finite"):
+            blinn_cosine(dirs["normal"], dirs["to_light"], dirs["to_viewer"])
+
+
+@pytest.mark.parametrize("scale", [1e200, 1e-200, 1e308, 5e-324])
+def test_very_long_and_very_short_directions_normalise(scale):
+    # shade rejected normals [1e200, 0, 1e200] and [1e-200, 0, 1e-200] as zero-length
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v = normalize([scale, 0.0, scale])
+        assert np.allclose(v, [2**-0.5, 0, 2**-0.5], rtol=1e-15)
+        assert np.allclose(half_vector([scale, 0, scale], [0, 0, 1]), normalize([1, 0, 1 + 2**0.5]))
+        want = shade([1, 0, 1], [0, 0, 1], [0, 0, 1], 25)
+        assert np.allclose(shade([scale, 0, scale], [0, 0, scale], [0, 0, 1], 25), want)
+    with pytest.raises(ValueError, match="zero-length"):
+        normalize([0.0, 0.0, 0.0], "normal")
+
+
+def test_masked_directions_are_type_errors():
+    with pytest.raises(TypeError, match="normal must not be a masked array"):
+        shade(np.ma.masked_array([0, 0, 1], mask=[0, 1, 0]), [0, 0, 1], [0, 0, 1], 25)

@@ -1,7 +1,9 @@
 """Directions and the two cosines a specular lobe is a function of.
 
 All functions take direction arrays of shape ``(..., 3)``, broadcast them
-like numpy, and normalise them first (a zero-length direction is an error).
+like numpy, and normalise them first (:func:`normalize`: a zero-length,
+NaN or inf direction is a ValueError naming the argument; any finite
+non-zero length works).
 Directions point *away* from the surface: ``to_light`` from the point to the
 light, ``to_viewer`` from the point to the eye.
 
@@ -25,21 +27,48 @@ COSINES = ("blinn", "phong")
 def normalize(v: Any, name: str = "v") -> np.ndarray:
     """Unit vectors along ``v`` (shape ``(..., 3)``).
 
+    Each vector is first divided by its largest absolute component, so any
+    finite non-zero vector normalises, however long or short (1e-300 or
+    1e300 components: no overflow or underflow in the squares).
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Real directions (int or float; the dtype follows
+        ``numpy.result_type(v, 1.0)``). Non-real dtypes, masked arrays:
+        TypeError naming the argument; a last axis other than 3: ValueError;
+        NaN or inf components: ValueError naming the argument and the bad
+        value; an all-zero vector: ValueError ("zero-length direction").
+    name : str
+        Argument name used in the error messages.
+
     Examples
     --------
     >>> normalize([3.0, 0.0, 4.0])
     array([0.6, 0. , 0.8])
+    >>> normalize([1e200, 0.0, 1e200]).round(6)
+    array([0.707107, 0.      , 0.707107])
     """
-    arr = np.asarray(v)
+    if isinstance(v, np.ma.MaskedArray):
+        raise TypeError(f"{name} must not be a masked array (its mask would be lost), got {v!r}")
+    try:
+        arr = np.asarray(v)
+    except Exception as exc:  # ragged lists and the like
+        raise TypeError(f"{name} must be a real array of shape (..., 3), got {v!r}") from exc
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be a real array of shape (..., 3), got dtype {arr.dtype}")
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (..., 3), got {arr.shape}")
     arr = arr.astype(np.result_type(arr, 1.0), copy=False)
-    length = np.linalg.norm(arr, axis=-1, keepdims=True)
-    if np.any(length == 0):
+    finite = np.isfinite(arr)
+    if not finite.all():
+        bad = arr[~finite].flat[0]
+        raise ValueError(f"{name} must be finite, got {float(bad)!r} in a direction of {name}")
+    big = np.max(np.abs(arr), axis=-1, keepdims=True)
+    if np.any(big == 0):
         raise ValueError(f"{name} contains a zero-length direction")
-    return arr / length
+    scaled = arr / big
+    return scaled / np.linalg.norm(scaled, axis=-1, keepdims=True)
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

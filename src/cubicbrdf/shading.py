@@ -67,7 +67,9 @@ def shade(
     ----------
     normal, to_light, to_viewer : array_like, shape (..., 3)
         Surface normal, direction to the light, direction to the viewer;
-        normalised here, broadcast together.
+        normalised here (any finite non-zero length), broadcast together.
+        NaN/inf components, zero-length vectors, a last axis other than 3:
+        ValueError naming the argument; non-real or masked arrays: TypeError.
     n : float or array_like
         Specular exponent, finite and >= 1.
     method : str, default "combined"
@@ -75,7 +77,8 @@ def shade(
     cosine : {"blinn", "phong"}
         Which cosine the lobe takes: N.H or R.V.
     k_a, k_d, k_s : float
-        Ambient, diffuse and specular coefficients.
+        Ambient, diffuse and specular coefficients, finite and >= 0
+        (ValueError naming the argument otherwise).
     ambient, light : float or RGB
         Ambient intensity :math:`I_a` and light intensity :math:`I_l`.
     diffuse_color, specular_color : float or RGB
