@@ -27,7 +27,7 @@ Scene files (TOML or JSON, :func:`load_scene_file`) are documented in
 
 Public objects: :class:`Camera`, :class:`Light`, :class:`Material`,
 :class:`Sphere`, :class:`SceneObject`, :class:`Scene`, :data:`SCENES`,
-:data:`MAX_LIGHTS`, :data:`MAX_SIZE`, :func:`builtin_scene`,
+:data:`MAX_LIGHTS`, :data:`MAX_SIZE`, :data:`MAX_SCENE_FILE_BYTES`, :func:`builtin_scene`,
 :func:`load_scene`, :func:`load_scene_file`, :func:`scene_from_mapping`,
 :func:`check_size`, :func:`estimate_frame_bytes`, :func:`available_memory`.
 """
@@ -37,8 +37,10 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
+import sys
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -54,6 +56,7 @@ from .tonemap import DEFAULT_TONEMAP, TONEMAPS, check_exposure
 __all__ = [
     "LIGHT_KINDS",
     "MAX_LIGHTS",
+    "MAX_SCENE_FILE_BYTES",
     "MAX_SIZE",
     "SCENES",
     "SCENE_FILE_SUFFIXES",
@@ -77,18 +80,33 @@ MAX_SIZE = 16384  # GL_MAX_RENDERBUFFER_SIZE of llvmpipe and most GPUs
 LIGHT_KINDS = ("point", "directional")
 SCENES = ("default", "spheres")
 SCENE_FILE_SUFFIXES = (".toml", ".json")
+#: Largest scene file read (a scene file is a page of text; mesh data lives in mesh files).
+MAX_SCENE_FILE_BYTES = 16 * 2**20
 
 
 # -- small validators ------------------------------------------------------------------------------
 
 
+def _show(value: Any) -> str:
+    """A short repr for messages: huge integers by their length, long reprs cut."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 100:
+        return f"a {len(str(abs(value)))}-digit integer"
+    if isinstance(value, (list, tuple)) and any(isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > 100
+                                                for v in value):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def _vec3(value: Any, name: str) -> tuple[float, float, float]:
     try:
         arr = np.asarray(value, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{name} must be three finite numbers, got {_show(value)}") from None
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be three numbers, got {value!r}") from None
+        raise TypeError(f"{name} must be three numbers, got {_show(value)}") from None
     if arr.shape != (3,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be three finite numbers, got {value!r}")
+        raise ValueError(f"{name} must be three finite numbers, got {_show(value)}")
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
@@ -104,12 +122,24 @@ def _colour(value: Any, name: str) -> tuple[float, float, float]:
 
 def _number(value: Any, name: str, low: float = 0.0, high: float = math.inf, low_open: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    v = float(value)
+        raise TypeError(f"{name} must be a number, got {_show(value)}")
+    try:
+        v = float(value)
+    except OverflowError:  # an integer beyond float64
+        v = math.inf
     if not math.isfinite(v) or v < low or v > high or (low_open and v == low):
         rng = f"{'>' if low_open else '>='} {low:g}" + (f" and <= {high:g}" if high < math.inf else "")
-        raise ValueError(f"{name} must be finite and {rng}, got {value!r}")
+        raise ValueError(f"{name} must be finite and {rng}, got {_show(value)}")
     return v
+
+
+def _integer(value: Any, name: str, low: int, high: int) -> int:
+    """An integer in [low, high]; floats (2.5 and 2.0 alike) and bools are refused, not truncated."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {_show(value)}")
+    if not low <= value <= high:
+        raise ValueError(f"{name} must be >= {low} and <= {high}, got {_show(value)}")
+    return int(value)
 
 
 def _unit(v: Sequence[float], name: str) -> np.ndarray:
@@ -534,10 +564,23 @@ def _prefixed(where: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
     try:
         return fn(*args, **kwargs)
     except (ValueError, TypeError) as exc:
-        raise type(exc)(f"{where}: {exc}") from exc
+        raise _in_context(exc, where) from exc
+    except OverflowError as exc:  # an integer too large for float64 that a validator did not catch
+        raise ValueError(f"{where}: a number is too large ({exc})") from exc
 
 
-def _object_from_mapping(where: str, doc: Mapping[str, Any], base_dir: Path) -> SceneObject:
+def _in_context(exc: Exception, where: str) -> Exception:
+    """``exc`` with ``where: `` in front of its message, of the same type where the type allows it."""
+    message = f"{where}: {exc}"
+    try:
+        new = type(exc)(message)
+    except Exception:  # exception types with other constructors (UnicodeDecodeError, ...)
+        new = ValueError(message) if isinstance(exc, ValueError) else TypeError(message)
+    return new if str(new) == message else ValueError(message)
+
+
+def _object_from_mapping(where: str, doc: Mapping[str, Any], base_dir: Path,
+                         progress: Callable[[str, int, int], None] | None = None) -> SceneObject:
     shape_name = doc.get("shape") if isinstance(doc, Mapping) else None
     if shape_name not in _SHAPE_KEYS:
         raise ValueError(f"{where}: shape must be one of {', '.join(map(repr, _SHAPE_KEYS))}, got {shape_name!r}")
@@ -553,15 +596,23 @@ def _object_from_mapping(where: str, doc: Mapping[str, Any], base_dir: Path) -> 
     if shape_name == "mesh":
         file = doc["file"]
         if not isinstance(file, str):
-            raise TypeError(f"{where}.file must be a path string, got {file!r}")
+            raise TypeError(f"{where}.file must be a path string, got {_show(file)}")
         path = Path(file) if Path(file).is_absolute() else base_dir / file
-        mesh = load_mesh_file(path)
+        try:
+            mesh = load_mesh_file(path, progress=progress)
+        except (ValueError, FileNotFoundError) as exc:  # MeshFileError is a ValueError
+            raise _in_context(exc, f"{where}.file") from exc
     elif shape_name == "teapot":
-        mesh = _prefixed(where, teapot_mesh, int(doc.get("segments", 12)), float(doc.get("height", 1.0)))
+        segments = _prefixed(where, _integer, doc.get("segments", 12), "segments", 1, 512)
+        height = _prefixed(where, _number, doc.get("height", 1.0), "height", 0.0, low_open=True)
+        mesh = _prefixed(where, teapot_mesh, segments, height)
     elif shape_name == "torus":
-        mesh = _prefixed(where, torus_mesh, float(doc.get("major", 1.0)), float(doc.get("minor", 0.35)), int(doc.get("segments", 96)))
+        major = _prefixed(where, _number, doc.get("major", 1.0), "major", 0.0, low_open=True)
+        minor = _prefixed(where, _number, doc.get("minor", 0.35), "minor", 0.0, low_open=True)
+        segments = _prefixed(where, _integer, doc.get("segments", 96), "segments", 3, 4096)
+        mesh = _prefixed(where, torus_mesh, major, minor, segments)
     else:
-        mesh = _prefixed(where, plane_mesh, float(doc.get("size", 10.0)))
+        mesh = _prefixed(where, plane_mesh, _prefixed(where, _number, doc.get("size", 10.0), "size", 0.0, low_open=True))
     return SceneObject(name, mesh.transformed(matrix), material)
 
 
@@ -572,12 +623,14 @@ def _scale(value: Any) -> np.ndarray:
     return arr
 
 
-def scene_from_mapping(doc: Mapping[str, Any], base_dir: str | os.PathLike = ".") -> Scene:
+def scene_from_mapping(doc: Mapping[str, Any], base_dir: str | os.PathLike = ".", *,
+                       progress: Callable[[str, int, int], None] | None = None) -> Scene:
     """Build a :class:`Scene` from a parsed TOML/JSON document (see ``docs/rendering.md``).
 
     Unknown keys are errors; every message names where in the document the
     bad value is (``objects[2].material.n: ...``). Mesh paths are relative
-    to ``base_dir``.
+    to ``base_dir``; ``progress`` is handed to
+    :func:`~cubicbrdf.render.meshes.load_mesh_file` for each mesh file.
 
     Examples
     --------
@@ -608,39 +661,113 @@ def scene_from_mapping(doc: Mapping[str, Any], base_dir: str | os.PathLike = "."
     obj_docs = doc["objects"]
     if not isinstance(obj_docs, list):
         raise TypeError(f"objects must be a list, got {type(obj_docs).__name__}")
-    objects = [_object_from_mapping(f"objects[{i}]", od, base) for i, od in enumerate(obj_docs)]
+    objects = [_object_from_mapping(f"objects[{i}]", od, base, progress) for i, od in enumerate(obj_docs)]
     extra = {k: doc[k] for k in ("background", "ambient", "tonemap", "exposure") if k in doc}
     return _prefixed("scene", Scene, camera, tuple(lights), tuple(objects), name=str(doc.get("name", "scene")), **extra)
 
 
-def load_scene_file(path: str | os.PathLike) -> Scene:
+def _decode_scene_text(path: Path, data: bytes) -> str:
+    """UTF-8 text (a UTF-8 BOM is allowed); UTF-16/32 and binary files are refused by name."""
+    name = str(path)
+    boms = {b"\xff\xfe\x00\x00": "UTF-32", b"\x00\x00\xfe\xff": "UTF-32", b"\xff\xfe": "UTF-16", b"\xfe\xff": "UTF-16"}
+    for bom, encoding in boms.items():
+        if data.startswith(bom):
+            raise ValueError(f"scene file {name!r} is {encoding} text; scene files must be UTF-8")
+    if len(data) >= 2 and (data[0] == 0) != (data[1] == 0) and data[:200].count(0) >= len(data[:200]) // 3:
+        raise ValueError(f"scene file {name!r} looks like UTF-16 text without a BOM; scene files must be UTF-8")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"scene file {name!r} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                         f"{exc.start}); is it a binary file?") from None
+    if "\x00" in text:
+        raise ValueError(f"scene file {name!r} contains NUL characters; is it a binary file?")
+    return text
+
+
+def _long_integer(text: str) -> tuple[int, str | None] | None:
+    """Line and key of the first integer literal longer than Python's int-conversion limit, if any."""
+    limit = sys.get_int_max_str_digits() if hasattr(sys, "get_int_max_str_digits") else 4300
+    if limit <= 0:
+        return None
+    found = re.search(r"[0-9_]{%d,}" % (limit + 1), text)
+    if found is None:
+        return None
+    line_no = text.count("\n", 0, found.start()) + 1
+    line_start = text.rfind("\n", 0, found.start()) + 1
+    before = text[line_start:found.start()]
+    key = re.search(r"""(?:"([^"]+)"\s*:|([A-Za-z0-9_.\-"']+)\s*=)\s*[-+]?\s*$""", before)
+    if key is None:
+        return line_no, None
+    return line_no, (key.group(1) or key.group(2)).strip("\"'")
+
+
+def _parse_scene_text(path: Path, text: str) -> Any:
+    name = str(path)
+    try:
+        return tomllib.loads(text) if path.suffix.lower() == ".toml" else json.loads(text)
+    except RecursionError:
+        raise ValueError(f"scene file {name!r} does not parse: nested too deeply (arrays or tables "
+                         f"inside each other beyond Python's recursion limit)") from None
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"scene file {name!r} does not parse: {' '.join(str(exc).split())}") from exc
+    except ValueError as exc:  # int() over sys.get_int_max_str_digits (both parsers), and the like
+        where = _long_integer(text)
+        if where is None:
+            raise ValueError(f"scene file {name!r} does not parse: {' '.join(str(exc).split())}") from exc
+        line_no, key = where
+        digits = re.search(r"value has (\d+) digits", str(exc))
+        size = f"{digits.group(1)} digits" if digits else "too many digits"
+        at = f"line {line_no}" + (f", key {key!r}" if key else "")
+        raise ValueError(f"scene file {name!r} does not parse: {at}: an integer of {size} (no scene value "
+                         f"needs more than a few)") from None
+
+
+def load_scene_file(path: str | os.PathLike, *, progress: Callable[[str, int, int], None] | None = None) -> Scene:
     """Read a scene file (``.toml`` or ``.json``); mesh paths are relative to the file.
+
+    A scene file is UTF-8 text (a byte-order mark is allowed) of at most
+    :data:`MAX_SCENE_FILE_BYTES`. ``progress`` is handed to
+    :func:`~cubicbrdf.render.meshes.load_mesh_file` for each mesh file.
 
     Raises
     ------
     FileNotFoundError
         When the file (or a mesh it names) does not exist.
-    ValueError
-        For a file that does not parse or describes an invalid scene (the
-        message says where).
+    ValueError, TypeError
+        For a file that is not UTF-8 text, does not parse (nesting beyond
+        the recursion limit and integers beyond Python's digit limit
+        included), or describes an invalid scene: a ValueError for a bad
+        value, a TypeError for a value of the wrong kind, a
+        :class:`~cubicbrdf.render.meshes.MeshFileError` for a bad mesh file.
+        Every message starts with ``scene file '<path>'`` and says where in
+        it (``objects[2].material.n: ...``); each is one line.
     """
     path = Path(path)
+    name = str(path)
     suffix = path.suffix.lower()
     if suffix not in SCENE_FILE_SUFFIXES:
-        raise ValueError(f"scene file {str(path)!r} must end in .toml or .json")
+        raise ValueError(f"scene file {name!r} must end in .toml or .json")
     if not path.is_file():
-        raise FileNotFoundError(f"scene file {str(path)!r} does not exist")
-    text = path.read_text(encoding="utf-8")
+        raise FileNotFoundError(f"scene file {name!r} does not exist")
+    size = path.stat().st_size
+    if size > MAX_SCENE_FILE_BYTES:
+        raise ValueError(f"scene file {name!r} is {size} bytes; the limit is {MAX_SCENE_FILE_BYTES} bytes "
+                         f"(MAX_SCENE_FILE_BYTES): mesh data belongs in mesh files")
+    doc = _parse_scene_text(path, _decode_scene_text(path, path.read_bytes()))
     try:
-        doc = tomllib.loads(text) if suffix == ".toml" else json.loads(text)
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"scene file {str(path)!r} does not parse: {exc}") from exc
-    scene = scene_from_mapping(doc, path.parent)
+        scene = scene_from_mapping(doc, path.parent, progress=progress)
+    except (ValueError, TypeError, FileNotFoundError) as exc:
+        raise _in_context(exc, f"scene file {name!r}") from exc
+    except RecursionError:
+        raise ValueError(f"scene file {name!r}: nested too deeply") from None
+    except OverflowError as exc:
+        raise ValueError(f"scene file {name!r}: a number is too large ({exc})") from exc
     return scene if "name" in doc else replace(scene, name=path.stem)
 
 
-def load_scene(spec: str | os.PathLike) -> Scene:
-    """A built-in scene by name, or a scene file by path.
+def load_scene(spec: str | os.PathLike, *, progress: Callable[[str, int, int], None] | None = None) -> Scene:
+    """A built-in scene by name, or a scene file by path (``progress`` as for :func:`load_scene_file`).
 
     Examples
     --------
@@ -655,7 +782,7 @@ def load_scene(spec: str | os.PathLike) -> Scene:
     if text.strip().lower() in SCENES:
         return builtin_scene(text)
     if Path(text).suffix.lower() in SCENE_FILE_SUFFIXES:
-        return load_scene_file(text)
+        return load_scene_file(text, progress=progress)
     raise ValueError(f"unknown scene {text!r}; built-in scenes: {', '.join(map(repr, SCENES))}, or a .toml/.json scene file")
 
 
