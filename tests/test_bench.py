@@ -64,3 +64,15 @@ def test_median_time_takes_the_median():
     calls = []
     assert median_time(lambda: calls.append(1), reps=5, warmup=2) >= 0
     assert len(calls) == 7
+
+
+def test_mesh_load_bench_smoke(tmp_path, gl_context):
+    from cubicbrdf.bench import bench_mesh_load
+    from cubicbrdf.render.gl import Renderer
+
+    doc = bench_mesh_load([2000], directory=tmp_path)
+    row = doc["2000"]
+    assert row["triangles"] > 1500 and row["load_s"] > 0 and row["prepare_s"] >= 0 and "first_frame_s" not in row
+    with Renderer(gl_context) as renderer:
+        assert bench_mesh_load([500], renderer=renderer, frame_size=(32, 18))["500"]["first_frame_s"] > 0
+    assert list(tmp_path.iterdir()) == []  # the generated files are removed

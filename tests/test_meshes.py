@@ -101,6 +101,16 @@ def test_merged_vertices_keep_distinct_points_apart(tmp_path):
     assert len(mesh.positions) == 5
 
 
+@pytest.mark.parametrize("collide", [False, True])
+def test_merging_is_exact_even_when_hashes_collide(monkeypatch, rng, collide):
+    if collide:  # every row the same hash: the exact fallback must give the same answer
+        monkeypatch.setattr(meshes, "_row_hash", lambda p: np.zeros(len(p), dtype=np.uint64))
+    points = rng.random((500, 3)).astype(np.float32)
+    rows = points[rng.integers(0, 500, 3000)]
+    unique, inverse = meshes._merge_vertices(rows)
+    assert len(unique) == len(np.unique(rows, axis=0)) and np.array_equal(unique[inverse], rows)
+
+
 def test_mesh_size_limit_names_the_file_and_the_count(tmp_path, monkeypatch):
     """A mesh over MAX_MESH_TRIANGLES is refused with a MeshFileError, before its vertices are processed."""
     assert 1_000_000 <= MAX_MESH_TRIANGLES <= 50_000_000
@@ -156,3 +166,25 @@ def test_what_trimesh_needs_on_the_load_path_is_a_declared_dependency():
                 for r in importlib.metadata.requires("cubicbrdf") or () if "extra ==" not in r}
     assert {"trimesh", "charset-normalizer", "pillow"} <= declared
     import charset_normalizer  # noqa: F401
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf"])
+def test_a_gltf_scene_is_joined_with_its_transforms(tmp_path, suffix):
+    import trimesh
+
+    scene = trimesh.Scene()
+    ball = trimesh.creation.icosphere(subdivisions=1, radius=0.5)
+    scene.add_geometry(ball, node_name="a", geom_name="ball")
+    mirrored = np.diag([-1.0, 1.0, 1.0, 1.0])
+    mirrored[0, 3] = 5.0
+    scene.add_geometry(ball, node_name="b", geom_name="ball", transform=mirrored)  # an instance, mirrored
+    scene.export(tmp_path / f"two{suffix}")
+    mesh = load_mesh_file(tmp_path / f"two{suffix}")
+    assert mesh.faces.shape == (160, 3)
+    centre = mesh.positions[mesh.faces].mean(axis=1)
+    p = mesh.positions.astype(np.float64)[mesh.faces]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    # both copies wound outward, the mirrored one too
+    outward = np.einsum("ij,ij->i", face_n, centre - np.where(centre[:, :1] > 2.5, [5.0, 0, 0], [0.0, 0, 0]))
+    assert np.all(outward > 0)
+    np.testing.assert_allclose(sorted({round(float(x)) for x in centre[:, 0]}), [0, 5])

@@ -58,10 +58,11 @@ __all__ = [
 ]
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".gltf", ".glb", ".off")
-#: Most triangles a mesh file may hold. Load and prepare are O(size log size): measured on
-#: 2 cores (``cubicbrdf.bench.bench_mesh_load``) about 0.5 s a million triangles of binary
-#: STL, plus the parse; the first GL frame and ~0.4 KB a triangle of peak memory come on top.
-MAX_MESH_TRIANGLES = 10_000_000
+#: Most triangles a mesh file may hold. Measured on 2 cores (``cubicbrdf.bench.bench_mesh_load``,
+#: binary STL, load + prepare + first 640x360 llvmpipe frame): 1M 1.9 s, 4M 9 s, 8M 19 s with a
+#: peak of 2.8 GB; trimesh parses OBJ text ~4x slower than STL. Past 8M a load would pass half
+#: a minute on these machines and the renderer (llvmpipe) redraws it at seconds a frame.
+MAX_MESH_TRIANGLES = 8_000_000
 #: Largest mesh file read at all (ASCII STL takes ~250 bytes a triangle).
 MAX_MESH_FILE_BYTES = 4 * 2**30
 
@@ -134,15 +135,18 @@ def _grid_faces(rows: int, cols: int, offset: int = 0) -> np.ndarray:
     return np.concatenate([np.stack([a, c, b], -1).reshape(-1, 3), np.stack([b, c, d], -1).reshape(-1, 3)])
 
 
-def _orient_and_clean(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray) -> Mesh:
+def _orient_and_clean(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray, face_n: np.ndarray | None = None) -> Mesh:
     """Drop zero-area triangles and wind every triangle counter-clockwise about its normals."""
-    p = positions[faces]
-    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    area2 = np.linalg.norm(face_n, axis=1)
+    if face_n is None:
+        p = positions[faces]
+        face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    area2 = np.sqrt(np.einsum("ij,ij->i", face_n, face_n))
     scale = np.max(np.ptp(positions, axis=0)) ** 2
     keep = area2 > 1e-12 * scale
-    faces, face_n = faces[keep], face_n[keep]
-    flip = np.einsum("ij,ij->i", face_n, normals[faces].sum(axis=1)) < 0
+    if not keep.all():
+        faces, face_n = faces[keep], face_n[keep]
+    corner_sum = normals[faces[:, 0]] + normals[faces[:, 1]] + normals[faces[:, 2]]
+    flip = np.einsum("ij,ij->i", face_n, corner_sum) < 0
     faces = np.where(flip[:, None], faces[:, ::-1], faces)
     return Mesh(positions, normals, faces)
 
@@ -344,7 +348,15 @@ def plane_mesh(size: float = 10.0, height: float = 0.0) -> Mesh:
 # -- mesh files ------------------------------------------------------------------------------------
 
 
-def vertex_normals(positions: Any, faces: Any) -> np.ndarray:
+def _face_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(p1 - p0) x (p2 - p0) per face, float64: twice the area times the unit normal."""
+    p0 = positions[faces[:, 0]]
+    e1 = positions[faces[:, 1]] - p0
+    e2 = positions[faces[:, 2]] - p0
+    return np.cross(e1, e2)
+
+
+def vertex_normals(positions: Any, faces: Any, face_normals: Any = None) -> np.ndarray:
     r"""Area-weighted vertex normals: each vertex gets the normalised sum of its faces' normals.
 
     .. math::
@@ -353,14 +365,17 @@ def vertex_normals(positions: Any, faces: Any) -> np.ndarray:
                    {\left\| \sum_{f \ni v} (p_1 - p_0) \times (p_2 - p_0) \right\|},
 
     the cross product being twice the face's area times its unit normal
-    (counter-clockwise winding). Linear in the mesh's size (one
-    ``np.bincount`` per coordinate). A vertex that no face uses, or whose
-    faces cancel, gets +y (any unit vector will do).
+    (counter-clockwise winding). Linear in the mesh's size (``np.bincount``
+    per corner and coordinate; no per-vertex loop, no sparse matrix). A
+    vertex that no face uses, or whose faces cancel, gets +y (any unit
+    vector will do).
 
     Parameters
     ----------
     positions : array_like, shape (V, 3)
     faces : array_like of int, shape (F, 3)
+    face_normals : array_like, shape (F, 3), optional
+        The faces' cross products, when the caller has them already.
 
     Returns
     -------
@@ -372,16 +387,32 @@ def vertex_normals(positions: Any, faces: Any) -> np.ndarray:
     [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]
     """
     p = np.asarray(positions, dtype=np.float64)
-    f = np.asarray(faces, dtype=np.int64)
-    corners = p[f]
-    face_n = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    flat = f.ravel()
-    summed = np.stack([np.bincount(flat, weights=np.repeat(face_n[:, c], 3), minlength=len(p)) for c in range(3)], axis=1)
-    length = np.linalg.norm(summed, axis=1, keepdims=True)
-    ok = (length[:, 0] > 0) & np.isfinite(length[:, 0])
-    out = np.tile([0.0, 1.0, 0.0], (len(p), 1))
-    out[ok] = summed[ok] / length[ok]
+    f = np.asarray(faces, dtype=np.intp)
+    face_n = _face_normals(p, f) if face_normals is None else np.asarray(face_normals, dtype=np.float64)
+    summed = np.empty((len(p), 3))
+    for c in range(3):
+        w = np.ascontiguousarray(face_n[:, c])
+        summed[:, c] = sum(np.bincount(f[:, k], weights=w, minlength=len(p)) for k in range(3))
+    length = np.sqrt(np.einsum("ij,ij->i", summed, summed))
+    ok = (length > 0) & np.isfinite(length)
+    out = np.zeros_like(summed)
+    out[:, 1] = 1.0
+    out[ok] = summed[ok] / length[ok, None]
     return out
+
+
+def _row_hash(p: np.ndarray) -> np.ndarray:
+    """A 64-bit hash of each row of a C-contiguous (V, 3) float32 array's bits."""
+    words = p.view(np.uint32)
+    xy = np.ndarray((len(p),), dtype="<u8", buffer=p, strides=(12,))  # x and y of each row (unaligned view)
+    h = xy * np.uint64(0x9E3779B97F4A7C15)
+    tmp = np.right_shift(h, np.uint64(29))
+    h ^= tmp
+    np.multiply(words[:, 2], np.uint64(0xC2B2AE3D27D4EB4F), out=tmp, casting="unsafe")
+    h ^= tmp
+    np.right_shift(h, np.uint64(32), out=tmp)
+    h ^= tmp
+    return h
 
 
 def _merge_vertices(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -389,25 +420,25 @@ def _merge_vertices(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     A 64-bit hash of each row, one sort, and a check that every row equals
     its group's representative (an exact but slower ``np.unique(axis=0)`` on
-    the rare hash collision): O(V log V).
+    the rare hash collision): O(V log V), a few V-sized temporaries.
     """
-    p = np.ascontiguousarray(positions, dtype=np.float32) + np.float32(0.0)  # -0.0 -> 0.0
-    bits = p.view(np.uint32).astype(np.uint64)
-    h = (bits[:, 0] << np.uint64(32)) | bits[:, 1]
-    h *= np.uint64(0x9E3779B97F4A7C15)
-    h ^= h >> np.uint64(29)
-    h ^= bits[:, 2] * np.uint64(0xC2B2AE3D27D4EB4F)
-    h ^= h >> np.uint64(32)
+    p = np.array(positions, dtype=np.float32, order="C")
+    p += np.float32(0.0)  # -0.0 -> 0.0
+    words = p.view(np.uint32)
+    h = _row_hash(p)
     order = np.argsort(h)
     sorted_h = h[order]
-    start = np.empty(len(h), dtype=bool)
+    del h
+    start = np.empty(len(sorted_h), dtype=bool)
     start[:1] = True
     np.not_equal(sorted_h[1:], sorted_h[:-1], out=start[1:])
+    del sorted_h
     first = order[start]
-    inverse = np.empty(len(h), dtype=np.int64)
+    inverse = np.empty(len(order), dtype=np.intp)
     inverse[order] = np.cumsum(start) - 1
+    del order, start
     unique = p[first]
-    if not np.array_equal(unique[inverse].view(np.uint32), p.view(np.uint32)):  # a hash collision
+    if not np.array_equal(unique.view(np.uint32)[inverse], words):  # a hash collision
         unique, inverse = np.unique(p, axis=0, return_inverse=True)
     return unique, inverse.reshape(-1)
 
@@ -420,6 +451,39 @@ def _binary_stl_count(path: Path) -> int | None:
         return None
     count = int(np.frombuffer(head[80:84], dtype="<u4")[0])
     return count if path.stat().st_size == 84 + 50 * count else None
+
+
+def _join_scene(scene: Any, trimesh_class: type) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (float64) and faces of every triangle mesh in a trimesh Scene, transforms applied.
+
+    Walks the scene graph instead of ``Scene.to_mesh()``, which copies and
+    hashes every array several times (4.5 of 6.2 s for a 4M-triangle STL).
+    """
+    parts_v, parts_f, offset = [], [], 0
+    for node in scene.graph.nodes_geometry:
+        transform, geometry_name = scene.graph[node]
+        geometry = scene.geometry.get(geometry_name)
+        if not isinstance(geometry, trimesh_class) or len(geometry.faces) == 0:
+            continue  # point clouds, paths
+        v = np.asarray(geometry.vertices, dtype=np.float64)
+        f = np.asarray(geometry.faces)
+        if v.ndim != 2 or v.shape[1] != 3 or f.ndim != 2 or f.shape[1] != 3 or f.dtype.kind not in "iu":
+            raise ValueError(f"a geometry with vertices {v.shape} and faces {f.shape} {f.dtype}")
+        if f.min() < 0 or f.max() >= len(v):
+            raise ValueError(f"faces index vertices that do not exist (a geometry has {len(v)})")
+        t = np.asarray(transform, dtype=np.float64)
+        if not np.array_equal(t, np.eye(4)):
+            v = v @ t[:3, :3].T + t[:3, 3]
+            if np.linalg.det(t[:3, :3]) < 0:
+                f = f[:, ::-1]
+        parts_v.append(v)
+        parts_f.append(f.astype(np.int64) + offset)
+        offset += len(v)
+    if not parts_f:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    if len(parts_f) == 1:
+        return parts_v[0], parts_f[0]
+    return np.concatenate(parts_v), np.concatenate(parts_f)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -490,39 +554,37 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
     import trimesh
 
     try:
-        loaded = trimesh.load(name, force="mesh", process=False)
+        loaded = trimesh.load(name, force="scene", process=False)
+        vertices, faces = _join_scene(loaded, trimesh.Trimesh)
     except ImportError as exc:
         raise RuntimeError(f"reading mesh file {name!r} needs the Python module {exc.name or exc!s}, which is not "
                            f"installed; reinstall cubicbrdf (pip install cubicbrdf) to get its dependencies") from exc
     except Exception as exc:  # trimesh raises anything from IndexError to KeyError on bad files
         raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
-    try:
-        faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
-        vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=np.float64)
-    except (ValueError, TypeError) as exc:
-        raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
-    if faces.ndim != 2 or faces.shape[0] == 0 or faces.shape[1] != 3 or vertices.ndim != 2 or vertices.shape[1:] != (3,):
+    if len(faces) == 0:
         raise MeshFileError(f"mesh file {name!r} has no triangles (empty or corrupt)")
     check_count(faces.shape[0])
-    if faces.dtype.kind not in "iu" or faces.min() < 0 or faces.max() >= len(vertices):
-        raise MeshFileError(f"mesh file {name!r} is corrupt: its faces index vertices that do not exist "
-                            f"(it has {len(vertices)})")
     report(1)
-    used = np.bincount(faces.ravel(), minlength=len(vertices)) > 0  # unreferenced points are dropped
-    points = vertices[used]
+    faces = faces.astype(np.intp, copy=False)
+    used = np.bincount(faces.ravel(), minlength=len(vertices)) > 0
+    if not used.all():  # unreferenced points are dropped
+        vertices = vertices[used]
+        faces = (np.cumsum(used) - 1)[faces]
     with np.errstate(over="ignore", invalid="ignore"):
-        finite = np.all(np.isfinite(points.astype(np.float32)))
-    if not finite:
+        points = vertices.astype(np.float32)
+    if not np.isfinite(points).all():
         raise MeshFileError(f"mesh file {name!r} has non-finite vertex positions (or ones beyond float32's range)")
-    compact = np.cumsum(used) - 1
+    del vertices
     unique, inverse = _merge_vertices(points)
-    faces = inverse[compact[faces]]
+    faces = inverse[faces]
+    del points, inverse
     report(2)
     positions = unique.astype(np.float64)
-    normals = vertex_normals(positions, faces)
+    face_n = _face_normals(positions, faces)
+    normals = vertex_normals(positions, faces, face_n)
     report(3)
     try:
-        mesh = _orient_and_clean(positions, normals, faces)
+        mesh = _orient_and_clean(positions, normals, faces, face_n)
     except ValueError as exc:
         raise MeshFileError(f"mesh file {name!r}: {exc}") from exc
     report(4)
