@@ -29,6 +29,10 @@ def write_binary_stl(path: Path, mesh: meshes.Mesh, count: int | None = None) ->
     return path
 
 
+def _arrays(mesh: meshes.Mesh) -> tuple[np.ndarray, np.ndarray]:
+    return np.asarray(mesh.positions), np.asarray(mesh.faces)
+
+
 def test_example_scene_renders_without_a_traceback(tmp_path, gl_context):
     """The shipped example scene (with a mesh file) renders with nothing on stderr that looks like an error.
 
@@ -121,9 +125,12 @@ def test_mesh_size_limit_names_the_file_and_the_count(tmp_path, monkeypatch):
     # a binary STL's count (when the file's size agrees with it) is checked before trimesh parses the file
     import trimesh
 
+    trimesh.Trimesh(*_arrays(torus_mesh(1.0, 0.3, 16)), process=False).export(tmp_path / "big.ply")
     monkeypatch.setattr(trimesh, "load", lambda *a, **k: pytest.fail("parsed a mesh over the limit"))
     with pytest.raises(MeshFileError, match=r"big\.stl.*256 triangles.*limit is 100"):
         load_mesh_file(path)
+    with pytest.raises(MeshFileError, match=r"big\.ply.*256 triangles.*limit is 100"):  # PLY: its header's count
+        load_mesh_file(tmp_path / "big.ply")
 
 
 def test_progress_reports_every_stage(tmp_path):

@@ -30,10 +30,11 @@ IEEE Computer Graphics and Applications 7(1):8-19, 1987.
 from __future__ import annotations
 
 import os
+import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -486,6 +487,15 @@ def _join_scene(scene: Any, trimesh_class: type) -> tuple[np.ndarray, np.ndarray
     return np.concatenate(parts_v), np.concatenate(parts_f)
 
 
+def _ply_face_count(path: Path) -> int | None:
+    """The face count a PLY header declares (``element face N``), or None."""
+    with open(path, "rb") as fh:
+        head = fh.read(4096)
+    end = head.find(b"end_header")
+    found = re.search(rb"^element\s+face\s+(\d{1,20})\s*$", head[: end if end >= 0 else len(head)], re.MULTILINE)
+    return int(found.group(1)) if found else None
+
+
 def _one_line(exc: BaseException) -> str:
     return " ".join(f"{type(exc).__name__}: {exc}".split())
 
@@ -546,10 +556,9 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
     if size > MAX_MESH_FILE_BYTES:
         raise MeshFileError(f"mesh file {name!r} is {size / 2**30:.1f} GiB; the limit is "
                             f"{MAX_MESH_FILE_BYTES / 2**30:.0f} GiB (MAX_MESH_FILE_BYTES)")
-    if suffix == ".stl":
-        count = _binary_stl_count(path)
-        if count is not None:
-            check_count(count)
+    count = _binary_stl_count(path) if suffix == ".stl" else _ply_face_count(path) if suffix == ".ply" else None
+    if count is not None:  # the header's count, checked before the parse (a polygon may make several triangles)
+        check_count(count)
     report(0)
     import trimesh
 
