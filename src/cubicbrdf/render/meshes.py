@@ -533,6 +533,15 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
     RuntimeError
         When trimesh needs a Python module that is not installed (a broken
         installation, not a bad file).
+
+    Examples
+    --------
+    >>> import tempfile, trimesh
+    >>> path = Path(tempfile.mkdtemp()) / "box.stl"
+    >>> _ = trimesh.creation.box().export(path)  # 12 triangles, 36 corners in the file
+    >>> mesh = load_mesh_file(path)
+    >>> mesh.faces.shape, mesh.positions.shape
+    ((12, 3), (8, 3))
     """
     path = Path(path)
     name = str(path)
