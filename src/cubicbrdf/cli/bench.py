@@ -14,7 +14,8 @@ import numpy as np
 from ._common import UsageError
 from ._outputs import Outputs
 
-PARTS = ("cpu", "gl", "frame")
+PARTS = ("cpu", "gl", "frame", "mesh")
+QUICK_MESH_SIZES = (40_000,)
 
 
 def _fmt_rate(v: float | None) -> str:
@@ -58,6 +59,14 @@ def _report(doc: dict[str, Any]) -> str:
                   f"{'model':10s} " + " ".join(f"{c + ' lights':>10s}" for c in counts)]
         for model, row in doc["frame"].items():
             lines.append(f"{model:10s} " + " ".join(f"{row[c]:10.1f}" for c in counts))
+    if "mesh_load" in doc:
+        lines += ["", "mesh: binary STL torus, one cold run each (s); first frame at 640x360"
+                      + ("" if "gl" in doc["machine"] else " (no GL: not drawn)"),
+                  f"{'triangles':>10s} {'file MB':>8s} {'load':>7s} {'prepare':>8s} {'first frame':>12s}"]
+        for row in doc["mesh_load"].values():
+            frame = row.get("first_frame_s")
+            lines.append(f"{row['triangles']:10,.0f} {row['file_mb']:8.1f} {row['load_s']:7.2f} {row['prepare_s']:8.3f} "
+                         f"{'-' if frame is None else format(frame, '.2f'):>12s}")
     return "\n".join(lines)
 
 
@@ -90,14 +99,14 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
     config = BenchConfig.quick(args.size) if args.quick else BenchConfig(size=args.size or 2**22)
     doc: dict[str, Any] = {}
     renderer = None
-    if "gl" in parts or "frame" in parts or "cpu" in parts:
+    if parts:
         from ..render.context import GLUnavailableError
         from ..render.gl import Renderer
 
         try:
             renderer = Renderer()
         except GLUnavailableError as exc:
-            if "cpu" not in parts:
+            if not {"cpu", "mesh"} & set(parts):
                 print(f"cubicbrdf bench: failed: --only {','.join(parts)} needs OpenGL, and there is none ({exc})",
                       file=sys.stderr)
                 return None
@@ -123,6 +132,11 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
             print("bench: frame ...", file=sys.stderr)
             doc["frame"] = bench_frame(renderer, config)
             doc["frame_size"] = list(config.frame_size)
+        if "mesh" in parts:
+            from ..bench import MESH_LOAD_SIZES, bench_mesh_load
+
+            print("bench: mesh load ...", file=sys.stderr)
+            doc["mesh_load"] = bench_mesh_load(QUICK_MESH_SIZES if args.quick else MESH_LOAD_SIZES, renderer=renderer)
     finally:
         if renderer is not None:
             renderer.release()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -35,6 +36,8 @@ def _cmd_table(args: argparse.Namespace) -> int:
     from ..tables import TABLE_FORMATS, coefficient_table, save_table
 
     fmt = args.format
+    if args.output is not None and os.path.isdir(args.output):
+        raise UsageError(f"cubicbrdf table: -o {args.output!r} is a directory")
     if args.output is not None:
         suffix = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
         if fmt is None and suffix not in TABLE_FORMATS:

@@ -143,6 +143,21 @@ def _json_writer(doc: dict):
     return lambda tmp: Path(tmp).write_text(json.dumps(doc, indent=1) + "\n")
 
 
+def _load_scene_with_progress(spec: str):
+    """Load a scene; on a terminal, large meshes show their loading stages (rich, on stderr, then erased)."""
+    from ..render.scene import load_scene
+
+    if not sys.stderr.isatty():
+        return load_scene(spec)
+    from rich.console import Console
+    from rich.progress import Progress
+
+    with Progress(console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("loading scene", total=None)
+        return load_scene(spec, progress=lambda what, done, total: bar.update(task, description=what,
+                                                                               completed=done, total=total))
+
+
 # -- rendering --------------------------------------------------------------------------------------------
 
 
@@ -285,7 +300,7 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
                  frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
     from ..render.compare import compose_grid, difference_map, image_metrics, nice_ceiling
     from ..render.limits import check_render_exponents
-    from ..render.scene import check_size, load_scene
+    from ..render.scene import check_size
     from ..render.tonemap import TONEMAPS, to_srgb8
 
     # every output path is checked (and a temporary file held beside it) before anything is loaded
@@ -310,7 +325,7 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
         float_targets = [(out.reserve(path, "--float-out"), label) for path, label in names]
     metrics_target = out.reserve(metrics_path, "--metrics") if metrics_path is not None else None
 
-    scene = load_scene(args.scene if args.scene is not None else "default")
+    scene = _load_scene_with_progress(args.scene if args.scene is not None else "default")
     check_render_exponents(scene.with_overrides(None, args.n),
                            None if args.scene is None else f"cubicbrdf render: --scene {args.scene!r}")
     tonemap = args.tonemap if args.tonemap is not None else scene.tonemap

@@ -549,6 +549,8 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
     if suffix not in MESH_SUFFIXES:
         raise MeshFileError(f"mesh file {name!r}: unsupported extension {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
     if not path.is_file():
+        if path.exists():  # a folder, FIFO or device: reading a FIFO would wait for a writer forever
+            raise MeshFileError(f"mesh file {name!r} is not a regular file")
         raise FileNotFoundError(f"mesh file {name!r} does not exist")
     stages = ("reading", "merging vertices", "computing normals", "orienting faces")
 

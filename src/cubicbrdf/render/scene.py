@@ -749,6 +749,8 @@ def load_scene_file(path: str | os.PathLike, *, progress: Callable[[str, int, in
     if suffix not in SCENE_FILE_SUFFIXES:
         raise ValueError(f"scene file {name!r} must end in .toml or .json")
     if not path.is_file():
+        if path.exists():  # a folder, FIFO or device: reading a FIFO would wait for a writer forever
+            raise ValueError(f"scene file {name!r} is not a regular file")
         raise FileNotFoundError(f"scene file {name!r} does not exist")
     size = path.stat().st_size
     if size > MAX_SCENE_FILE_BYTES:
