@@ -358,5 +358,20 @@ def test_sizes_are_refused_before_allocating():
         check_size(10, 20000)
     with pytest.raises(TypeError, match="width must be an integer"):
         check_size(10.5, 10)
-    with pytest.raises(ValueError, match=r"needs about .* GiB of buffers, more than the 0.5 GiB"):
-        check_size(8000, 8000, available=2**29)
+    with pytest.raises(ValueError, match=r"needs about .* GiB of buffers, more than the fixed budget of 0.5 GiB"):
+        check_size(8000, 8000, budget=2**29)
+
+
+def test_the_size_budget_is_fixed_not_the_free_memory(monkeypatch):
+    import builtins
+
+    real_open = builtins.open
+
+    def no_meminfo(path, *args, **kwargs):  # the budget must not depend on what is free right now
+        assert "meminfo" not in str(path), "check_size read /proc/meminfo"
+        return real_open(path, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "open", no_meminfo)
+    assert check_size(3840, 2160, images=3) == (3840, 2160)
+    with pytest.raises(ValueError, match="fixed budget of 8.0 GiB"):
+        check_size(16384, 16384)

@@ -11,18 +11,37 @@ command succeeds or fails the same way everywhere.
   epicentre, overflows float32 from about :math:`n = 3 \cdot 10^{19}`.
 - :data:`MAX_FRAMES`, :data:`FPS_RANGE`, :data:`MAX_BENCHMARK_FRAMES`:
   turntables and the frame timer.
+- :data:`MAX_SIZE` and :data:`MAX_RENDER_BYTES`: an image side, and the
+  estimated buffers of one command (:func:`estimate_frame_bytes`,
+  :func:`check_size`). The budget is fixed, not the machine's momentary
+  free memory; an allocation that fails anyway is a ``MemoryError``, which
+  the CLI reports in one line (exit 1).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["FPS_RANGE", "MAX_BENCHMARK_FRAMES", "MAX_FRAMES", "MAX_RENDER_N", "check_render_exponents"]
+from .._checks import check_positive_int
+
+__all__ = [
+    "FPS_RANGE",
+    "MAX_BENCHMARK_FRAMES",
+    "MAX_FRAMES",
+    "MAX_RENDER_BYTES",
+    "MAX_RENDER_N",
+    "MAX_SIZE",
+    "check_render_exponents",
+    "check_size",
+    "estimate_frame_bytes",
+]
 
 MAX_RENDER_N = 1e10
 MAX_FRAMES = 3600  # two and a half minutes at 24 fps
 FPS_RANGE = (0.1, 240.0)  # GIF stores frame times in centiseconds: above 100 fps they round to 0.01 s
 MAX_BENCHMARK_FRAMES = 10_000
+MAX_SIZE = 16384  # GL_MAX_RENDERBUFFER_SIZE of llvmpipe and most GPUs
+MAX_RENDER_BYTES = 8 * 2**30  # a third of these 24 GiB machines; a 3-panel 4K grid needs about 2 GiB
 
 
 def check_render_exponents(scene: Any, where: str | None = None) -> None:
@@ -42,3 +61,59 @@ def check_render_exponents(scene: Any, where: str | None = None) -> None:
         if n > MAX_RENDER_N:
             raise ValueError(f"{where or f'scene {scene.name!r}'}: objects[{i}]: n = {n:g} is above the renderers' "
                              f"limit of {MAX_RENDER_N:g} (a mirror at float32: every cosine below 1 gives x^n = 0)")
+
+
+def estimate_frame_bytes(width: int, height: int, samples: int = 4, backend: str = "gl", images: int = 1) -> int:
+    """Upper estimate of the memory one render of ``images`` panels needs, in bytes.
+
+    GL: a multisampled RGBA32F colour and 32-bit depth buffer (20 bytes a
+    sample), the resolved RGBA32F image and its read-back copy (32 bytes a
+    pixel). CPU: about 60 float64 temporaries a pixel. Both: per kept image
+    its linear float32 RGB, its 8-bit copy and a difference map (31 bytes a
+    pixel), doubled for the grid and for the file encoder.
+
+    Examples
+    --------
+    >>> estimate_frame_bytes(1280, 720)
+    165888000
+    """
+    pixels = int(width) * int(height)
+    render = pixels * (20 * int(samples) + 32) if backend == "gl" else pixels * 60 * 8
+    return render + 2 * pixels * 31 * int(images) + 2 * pixels * 3 * int(images)
+
+
+def check_size(width: Any, height: Any, *, samples: int = 4, backend: str = "gl", images: int = 1,
+               extra_bytes: int = 0, budget: int = MAX_RENDER_BYTES) -> tuple[int, int]:
+    """Refuse a frame size before anything is allocated: 1..:data:`MAX_SIZE` a side, within ``budget`` bytes.
+
+    Parameters
+    ----------
+    width, height : int
+        Panel size in pixels.
+    samples, backend, images
+        As for :func:`estimate_frame_bytes`.
+    extra_bytes : int
+        More memory the caller will hold (e.g. the frames of an animation).
+    budget : int, default :data:`MAX_RENDER_BYTES`
+        The fixed budget (the same on every machine, whatever is free now).
+
+    Examples
+    --------
+    >>> check_size(640, 360)
+    (640, 360)
+    >>> check_size(0, 360)
+    Traceback (most recent call last):
+    ...
+    ValueError: width must be >= 1 and <= 16384, got 0
+    >>> check_size(16384, 16384)
+    Traceback (most recent call last):
+    ...
+    ValueError: size 16384x16384 needs about 45.0 GiB of buffers, more than the fixed budget of 8.0 GiB (MAX_RENDER_BYTES); choose a smaller size
+    """
+    w = check_positive_int(width, "width", 1, MAX_SIZE)
+    h = check_positive_int(height, "height", 1, MAX_SIZE)
+    need = estimate_frame_bytes(w, h, samples, backend, images) + int(extra_bytes)
+    if need > budget:
+        raise ValueError(f"size {w}x{h} needs about {need / 2**30:.1f} GiB of buffers, more than the fixed budget "
+                         f"of {budget / 2**30:.1f} GiB (MAX_RENDER_BYTES); choose a smaller size")
+    return w, h

@@ -29,7 +29,7 @@ Public objects: :class:`Camera`, :class:`Light`, :class:`Material`,
 :class:`Sphere`, :class:`SceneObject`, :class:`Scene`, :data:`SCENES`,
 :data:`MAX_LIGHTS`, :data:`MAX_SIZE`, :data:`MAX_SCENE_FILE_BYTES`, :func:`builtin_scene`,
 :func:`load_scene`, :func:`load_scene_file`, :func:`scene_from_mapping`,
-:func:`check_size`, :func:`estimate_frame_bytes`, :func:`available_memory`.
+:func:`check_size` and :func:`estimate_frame_bytes` (from :mod:`cubicbrdf.render.limits`).
 """
 
 from __future__ import annotations
@@ -51,6 +51,7 @@ from .._checks import as_exponent, check_choice, check_positive_int
 from ..geometry import COSINES
 from ..lobes import get_model
 from .meshes import Mesh, load_mesh_file, plane_mesh, teapot_mesh, torus_mesh
+from .limits import MAX_SIZE, check_size, estimate_frame_bytes  # noqa: F401 - re-exported
 from .tonemap import DEFAULT_TONEMAP, TONEMAPS, check_exposure
 
 __all__ = [
@@ -66,7 +67,6 @@ __all__ = [
     "Scene",
     "SceneObject",
     "Sphere",
-    "available_memory",
     "builtin_scene",
     "check_size",
     "estimate_frame_bytes",
@@ -76,7 +76,6 @@ __all__ = [
 ]
 
 MAX_LIGHTS = 64
-MAX_SIZE = 16384  # GL_MAX_RENDERBUFFER_SIZE of llvmpipe and most GPUs
 LIGHT_KINDS = ("point", "directional")
 SCENES = ("default", "spheres")
 SCENE_FILE_SUFFIXES = (".toml", ".json")
@@ -789,75 +788,3 @@ def load_scene(spec: str | os.PathLike, *, progress: Callable[[str, int, int], N
 
 
 # -- sizes and memory ------------------------------------------------------------------------------------
-
-
-def available_memory() -> int | None:
-    """Bytes of memory available to a new allocation (Linux ``MemAvailable``), or None if unknown."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
-        return None
-
-
-def estimate_frame_bytes(width: int, height: int, samples: int = 4, backend: str = "gl", images: int = 1) -> int:
-    """Upper estimate of the memory one render of ``images`` panels needs, in bytes.
-
-    GL: a multisampled RGBA32F colour and 32-bit depth buffer (20 bytes a
-    sample), the resolved RGBA32F image and its read-back copy (32 bytes a
-    pixel). CPU: about 60 float64 temporaries a pixel. Both: per kept image
-    its linear float32 RGB, its 8-bit copy and a difference map (31 bytes a
-    pixel), doubled for the grid and for the file encoder.
-
-    Examples
-    --------
-    >>> estimate_frame_bytes(1280, 720)
-    165888000
-    """
-    pixels = int(width) * int(height)
-    render = pixels * (20 * int(samples) + 32) if backend == "gl" else pixels * 60 * 8
-    return render + 2 * pixels * 31 * int(images) + 2 * pixels * 3 * int(images)
-
-
-def check_size(width: Any, height: Any, *, samples: int = 4, backend: str = "gl", images: int = 1,
-               extra_bytes: int = 0, available: int | None = None) -> tuple[int, int]:
-    """Refuse a frame size before anything is allocated: 1..:data:`MAX_SIZE` a side, and it must fit in memory.
-
-    Parameters
-    ----------
-    width, height : int
-        Panel size in pixels.
-    samples, backend, images
-        As for :func:`estimate_frame_bytes`.
-    extra_bytes : int
-        More memory the caller will hold (e.g. the frames of an animation).
-    available : int, optional
-        Bytes available; default :func:`available_memory` (unchecked when unknown).
-
-    Examples
-    --------
-    >>> check_size(640, 360)
-    (640, 360)
-    >>> check_size(0, 360)
-    Traceback (most recent call last):
-    ...
-    ValueError: width must be >= 1 and <= 16384, got 0
-    >>> check_size(16384, 16384, available=2**30)
-    Traceback (most recent call last):
-    ...
-    ValueError: size 16384x16384 needs about 45.0 GiB of buffers, more than the 1.0 GiB of memory available; choose a smaller size
-    """
-    w = check_positive_int(width, "width", 1, MAX_SIZE)
-    h = check_positive_int(height, "height", 1, MAX_SIZE)
-    need = estimate_frame_bytes(w, h, samples, backend, images) + int(extra_bytes)
-    avail = available_memory() if available is None else available
-    if avail is not None and need > avail:
-        raise ValueError(f"size {w}x{h} needs about {need / 2**30:.1f} GiB of buffers, more than the "
-                         f"{avail / 2**30:.1f} GiB of memory available; choose a smaller size")
-    return w, h
