@@ -33,6 +33,7 @@ import numpy as np
 __all__ = [
     "as_cosine",
     "as_exponent",
+    "check_broadcast",
     "check_choice",
     "check_options",
     "check_positive_int",
@@ -159,7 +160,26 @@ def prepare(x: Any, n: Any) -> tuple[np.ndarray, np.ndarray, bool]:
     """
     xa = as_cosine(x)
     na = as_exponent(n)
+    check_broadcast(xa, na)
     return xa, na, (xa.ndim == 0 and na.ndim == 0)
+
+
+def check_broadcast(x: np.ndarray, n: np.ndarray) -> None:
+    """Raise ValueError naming ``x`` and ``n`` when their shapes do not broadcast together.
+
+    Examples
+    --------
+    >>> check_broadcast(np.zeros(2), np.ones(3))
+    Traceback (most recent call last):
+    ...
+    ValueError: x and n must broadcast together, got shapes (2,) and (3,)
+    """
+    try:
+        np.broadcast_shapes(np.shape(x), np.shape(n))
+    except ValueError:
+        raise ValueError(
+            f"x and n must broadcast together, got shapes {np.shape(x)} and {np.shape(n)}"
+        ) from None
 
 
 def zero_outside(x: Any, derivative: Any) -> np.ndarray:

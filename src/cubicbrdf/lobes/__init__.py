@@ -34,6 +34,7 @@ from .._checks import (
     _real_array,
     as_cosine,
     as_exponent,
+    check_broadcast,
     check_choice,
     check_options,
     finish,
@@ -275,6 +276,7 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
         xa = _real_array(x, "x")
         xa = xa.astype(np.result_type(xa, 1.0), copy=False)
         na = as_exponent(n)
+        check_broadcast(xa, na)
         scalar = xa.ndim == 0 and na.ndim == 0
         kernel = _kernel_for(model, backend, xa, na)
         if kernel is not None:

@@ -33,7 +33,9 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     d = _denominator(x, n)
-    return to_dtype(n, x.dtype) / (d * d)
+    # (n / d) / d: d * d would overflow in float16 from n ~ 256 (and the slope become 0)
+    with np.errstate(under="ignore"):
+        return to_dtype(n, x.dtype) / d / d
 
 
 @keeps_masks

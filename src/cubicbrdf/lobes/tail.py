@@ -51,7 +51,7 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
     A = to_dtype(tail_coefficients(n).A, x.dtype)
     with np.errstate(all="ignore") if form == "monomial" else np.errstate(over="ignore", under="ignore"):
         d = _denominator(x, n, form)
-        return A / (d * d)
+        return A / d / d  # not A / (d * d): d * d overflows in float16 for moderate n
 
 
 @keeps_masks

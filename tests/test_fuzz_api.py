@@ -1,0 +1,341 @@
+"""Property-based fuzzing of the public API (cubicbrdf.__all__): valid input, backends, bad input.
+
+For every input class:
+
+- valid input gives finite results of the documented dtype, lobes within
+  [0, 1] (the pieces ``cubic`` and ``tail`` on their own zones);
+- the numpy and numba backends agree (bit for bit for the rational lobes);
+- no RuntimeWarning (or any other warning) escapes: warnings are errors here;
+- invalid input raises ValueError or TypeError whose message names the
+  argument and shows the bad value.
+
+Kept fast (a few seconds): few examples per property, no deadline, scalar n
+on the compiled backend (each kernel compiles once per dtype; numba's disk
+cache makes later runs load it).
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import cubicbrdf
+from cubicbrdf import LOBE_METHODS, lobe, lobe_derivative
+from cubicbrdf.lobes.power_k import MAX_K
+from cubicbrdf.tables import load_table, save_table
+
+FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FEW = settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+METHODS = sorted(LOBE_METHODS)
+PIECES = ("cubic", "tail")
+WHOLE = tuple(m for m in METHODS if m not in PIECES)
+FORMS = ("stable", "monomial")
+BIT_FOR_BIT = {"schlick", "cubic", "tail", "combined", "rational4"}
+MODEL_FUNCTIONS = {
+    "combined": cubicbrdf.combined_lobe, "cubic": cubicbrdf.cubic_lobe, "exact": cubicbrdf.exact_lobe,
+    "power_k": cubicbrdf.power_k_lobe, "rational4": cubicbrdf.rational4_lobe,
+    "schlick": cubicbrdf.schlick_lobe, "sg": cubicbrdf.sg_lobe, "tail": cubicbrdf.tail_lobe,
+}
+
+
+class _Strict:
+    """Every warning is an error inside the block."""
+
+    def __enter__(self):
+        self._ctx = warnings.catch_warnings()
+        self._ctx.__enter__()
+        warnings.simplefilter("error")
+
+    def __exit__(self, *exc):
+        return self._ctx.__exit__(*exc)
+
+
+STRICT = _Strict()
+
+
+@st.composite
+def method_options(draw, stable_only=False):
+    method = draw(st.sampled_from(METHODS))
+    options = {}
+    if method in ("cubic", "tail", "combined"):
+        options["form"] = "stable" if stable_only else draw(st.sampled_from(FORMS))
+    if method == "power_k" and draw(st.booleans()):
+        options["k"] = draw(st.one_of(st.sampled_from([1.0, 2.0, 8.0, 9.0, MAX_K]), st.floats(1.0, MAX_K)))
+    return method, options
+
+
+exponents = st.one_of(
+    st.floats(1.0, 1e4), st.sampled_from([1.0, 2.0, 25.0, 256.0, 1e6, 1e20, 1e154, 1e300, 1.7976931348623157e308])
+)
+moderate_exponents = st.floats(1.0, 1e4)
+
+
+def cosines(dtype, size=st.integers(0, 12)):
+    info = np.finfo(dtype)
+    special = st.sampled_from([0.0, -0.0, 1.0, -1.0, 2.0, float(info.tiny), 1 - float(info.eps), np.inf, -np.inf])
+    elements = st.one_of(st.floats(-2, 2, width=info.bits), special)
+    return arrays(dtype, size, elements=elements)
+
+
+def _zone_ok(method, x, n, out):
+    """Where the lobe must lie in [0, 1]: everywhere for whole lobes, on their zones for the pieces."""
+    q = float(cubicbrdf.split_point(n))
+    xc = np.clip(x.astype(np.float64), 0, 1)
+    if method == "cubic":
+        return xc >= q
+    if method == "tail":
+        return xc < min(q, 0.5) if out.dtype == np.float16 else xc <= q * (1 - 1e-3)
+    return np.ones(x.shape, bool)
+
+
+# ---------------------------------------------------------------- valid input: lobes
+@FUZZ
+@given(st.sampled_from([np.float16, np.float32, np.float64]).flatmap(cosines), exponents, method_options(True))
+def test_stable_lobes_are_finite_in_0_1_and_keep_the_dtype(x, n, mo):
+    method, options = mo
+    with STRICT:
+        out = lobe(x, n, method, backend="numpy", **options)
+        d = lobe_derivative(x, n, method, **options)
+    assert out.dtype == x.dtype and out.shape == x.shape and d.dtype == x.dtype
+    ok = _zone_ok(method, x, n, out)
+    assert np.all(np.isfinite(out[ok])), (method, options, x, n, out)
+    assert np.all((out[ok] >= 0) & (out[ok] <= 1)), (method, options, x, n, out)
+    assert not np.any(np.signbit(out[ok] if method != "cubic" else out[ok & (out >= 0)]))
+    # (the pieces' slopes far outside their zones may overflow, inf - inf = NaN: only their zones count)
+    assert not np.any(np.isnan(d[ok])), (method, options, x, n, d)
+    outside = (x < 0) | (x > 1)
+    assert np.all(d[outside] == 0)
+    if method in WHOLE and n <= 1e4:
+        assert np.all(d >= 0), (method, options, x, n, d)
+
+
+@FUZZ
+@given(st.floats(-2, 2), exponents, method_options())
+def test_python_scalars_give_numpy_float64_scalars(x, n, mo):
+    method, options = mo
+    with STRICT:
+        out = lobe(x, n, method, **options)
+    assert isinstance(out, np.float64)
+    if options.get("form") != "monomial" and method in WHOLE:
+        assert 0 <= out <= 1
+
+
+@FEW
+@given(st.sampled_from([np.float32, np.float64]).flatmap(cosines), exponents, method_options())
+def test_numpy_and_numba_backends_agree(x, n, mo):
+    method, options = mo
+    with STRICT:
+        a = lobe(x, n, method, backend="numpy", **options)
+        b = lobe(x, n, method, backend="numba", **options)
+    assert a.dtype == b.dtype == x.dtype and a.shape == b.shape
+    if method in BIT_FOR_BIT:
+        np.testing.assert_array_equal(a, b)
+    else:
+        tol = 2e-6 if x.dtype == np.float32 else 1e-13
+        np.testing.assert_allclose(a, b, rtol=tol, atol=tol)
+
+
+@FEW
+@given(arrays(np.float64, st.integers(1, 6), elements=st.floats(0, 1)), st.sampled_from(METHODS))
+def test_model_functions_match_the_dispatcher(x, method):
+    fn = MODEL_FUNCTIONS.get(method)
+    if fn is None:  # presets of power_k
+        fn = lambda x, n: cubicbrdf.power_k_lobe(x, n, k=LOBE_METHODS[method].fixed["k"])  # noqa: E731
+    with STRICT:
+        np.testing.assert_array_equal(fn(x, 25.0), lobe(x, 25.0, method, backend="numpy"))
+
+
+# ---------------------------------------------------------------- valid input: coefficients, tables
+@FUZZ
+@given(st.one_of(st.floats(1.0, 1.7976931348623157e308), arrays(np.float64, st.integers(0, 5), elements=st.floats(1.0, 1e300))))
+def test_coefficients_are_float64_never_nan_and_silent(n):
+    with STRICT:
+        groups = [
+            cubicbrdf.cubic_coefficients(n), cubicbrdf.cubic_stable_coefficients(n),
+            cubicbrdf.tail_coefficients(n), cubicbrdf.tail_stable_coefficients(n),
+            cubicbrdf.rational4_coefficients(n),
+        ]
+        q, s = cubicbrdf.split_point(n), cubicbrdf.split_gap(n)
+    for group in groups:
+        for value in group:
+            assert np.asarray(value).dtype == np.float64 and np.shape(value) == np.shape(n)
+            assert not np.any(np.isnan(value))
+    assert np.all((q >= 0.5) & (q <= 1)) and np.all((s > 0) & (s <= 0.5))
+    inv_s, h1, h2 = groups[1]
+    assert np.all(np.isfinite(h1)) and np.all(np.isfinite(h2))
+
+
+@FEW
+@given(st.integers(1, 40), st.sampled_from(["csv", "json", "npy"]))
+def test_tables_round_trip(tmp_path_factory, n_max, fmt):
+    with STRICT:
+        table = cubicbrdf.coefficient_table(n_max)
+        path = save_table(table, tmp_path_factory.mktemp("t") / f"table.{fmt}")
+        back = load_table(path)
+        row = cubicbrdf.table_row(back, n_max)
+    assert table.dtype.names == back.dtype.names and len(back) == n_max
+    for name in table.dtype.names:
+        np.testing.assert_array_equal(table[name], back[name])
+    assert row["n"] == n_max
+
+
+# ---------------------------------------------------------------- valid input: geometry, shading
+direction = st.tuples(
+    arrays(np.float64, 3, elements=st.floats(-1, 1)).filter(lambda v: np.abs(v).max() > 1e-6),
+    st.sampled_from([1e-300, 1e-20, 1.0, 1e20, 1e300]),
+).map(lambda t: t[0] * t[1])
+
+
+@FUZZ
+@given(direction, direction, direction, moderate_exponents, method_options(True), st.sampled_from(["blinn", "phong"]))
+def test_shading_and_geometry_are_finite_for_any_finite_direction(nrm, light, view, n, mo, cosine):
+    method, options = mo
+    with STRICT:
+        rgb = cubicbrdf.shade(nrm, light, view, n, method, cosine=cosine, **options)
+        h = cubicbrdf.half_vector(light, view)
+        r = cubicbrdf.mirror_direction(light, nrm)
+        cb, cp = cubicbrdf.blinn_cosine(nrm, light, view), cubicbrdf.phong_cosine(nrm, light, view)
+    assert rgb.shape == (3,) and rgb.dtype == np.float64 and np.all(np.isfinite(rgb)) and np.all(rgb >= 0)
+    assert np.all(np.isfinite(h)) and np.linalg.norm(h) == pytest.approx(1.0) or not np.any(h)
+    assert np.linalg.norm(r) == pytest.approx(1.0)
+    assert abs(cb) <= 1 + 1e-12 and abs(cp) <= 1 + 1e-12
+
+
+# ---------------------------------------------------------------- invalid input
+def _raises(kinds, name, shown, fn, /, *args, **kwargs):
+    with STRICT, pytest.raises(kinds) as info:
+        fn(*args, **kwargs)
+    message = str(info.value)
+    assert name in message, message
+    if shown is not None:
+        assert shown in message, message
+
+
+bad_n = st.one_of(
+    st.floats(-1e300, 0.999999, allow_nan=False), st.sampled_from([np.nan, np.inf, -np.inf, 0.0, -0.0, 0.5])
+)
+
+
+@FUZZ
+@given(bad_n, method_options())
+def test_bad_exponents_are_value_errors_naming_n(n, mo):
+    method, options = mo
+    shown = repr(float(n)) if not np.isnan(n) else "nan"
+    for fn in (lobe, lobe_derivative):
+        _raises(ValueError, "n must be", shown, fn, 0.5, n, method, **options)
+        _raises(ValueError, "n must be", shown, fn, [0.5, 0.7], [25.0, n], method, **options)
+    for coeff in (cubicbrdf.cubic_coefficients, cubicbrdf.tail_coefficients, cubicbrdf.split_point,
+                  cubicbrdf.split_gap, cubicbrdf.rational4_coefficients):
+        _raises(ValueError, "n must be", shown, coeff, n)
+    _raises(ValueError, "n must be", shown, cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], n)
+
+
+not_real = st.sampled_from(["abc", "0.5", b"x", None, 1j, [1, "a"], {"x": 1}, object(), [[0.5], [0.5, 0.7]]])
+
+
+@FUZZ
+@given(not_real, st.sampled_from(METHODS))
+def test_non_real_input_is_a_type_error_naming_the_argument(bad, method):
+    shown = repr(bad)[:20] if not isinstance(bad, list) else None
+    _raises(TypeError, "x must be", shown, lobe, bad, 25.0, method)
+    _raises(TypeError, "x must be", shown, lobe_derivative, bad, 25.0, method)
+    _raises(TypeError, "n must be", shown, lobe, 0.5, bad, method)
+    _raises(TypeError, "n must be", shown, cubicbrdf.cubic_coefficients, bad)
+    _raises((TypeError, ValueError), "normal", None, cubicbrdf.shade, bad, [0, 0, 1], [0, 0, 1], 25.0)
+    _raises((TypeError, ValueError), "to_light", None, cubicbrdf.half_vector, bad, [0, 0, 1])
+
+
+@FEW
+@given(st.integers(1, 4), st.integers(1, 4))
+def test_shapes_that_do_not_broadcast_are_value_errors(a, b):
+    if a == b or 1 in (a, b):
+        return
+    for backend in ("numpy", "numba"):
+        _raises(ValueError, "x and n must broadcast", f"({a},) and ({b},)", lobe,
+                np.full(a, 0.5), np.full(b, 25.0), backend=backend)
+    if a != 3:
+        _raises(ValueError, "normal must have shape", f"({a},)", cubicbrdf.shade, np.ones(a), [0, 0, 1], [0, 0, 1], 25)
+
+
+@FUZZ
+@given(st.text(min_size=0, max_size=8))
+def test_unknown_method_backend_form_names_are_value_errors(name):
+    norm = name.strip().lower().replace("-", "_")
+    if norm not in {m.lower() for m in METHODS}:
+        _raises(ValueError, "unknown method", repr(name), lobe, 0.5, 25.0, name)
+        _raises(ValueError, "unknown method", repr(name), lobe_derivative, 0.5, 25.0, name)
+        _raises(ValueError, "unknown method", repr(name), cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25, name)
+    if norm not in ("auto", "numpy", "numba"):
+        _raises(ValueError, "unknown backend", repr(name), lobe, 0.5, 25.0, backend=name)
+    if norm not in FORMS:
+        _raises(ValueError, "unknown form", repr(name), lobe, 0.5, 25.0, "combined", form=name)
+    if norm not in ("blinn", "phong"):
+        _raises(ValueError, "unknown cosine", repr(name), cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25,
+                cosine=name)
+
+
+@FUZZ
+@given(st.sampled_from(METHODS), st.text("abcdefghijklmnopqrstuvwxyz_", min_size=1, max_size=8))
+def test_unknown_options_are_type_errors_naming_the_option(method, option):
+    allowed = set(LOBE_METHODS[method].options)
+    if option in allowed or option in ("x", "n", "method", "backend"):
+        return
+    _raises(TypeError, f"method {method!r}", option, lobe, 0.5, 25.0, method, **{option: 1})
+    _raises(TypeError, f"method {method!r}", option, lobe_derivative, 0.5, 25.0, method, **{option: 1})
+
+
+@FUZZ
+@given(st.one_of(st.floats(-1e300, 0.999), st.floats(MAX_K * 1.0001, 1e300), st.sampled_from([np.nan, np.inf])))
+def test_bad_k_is_a_value_error_naming_k(k):
+    shown = "nan" if np.isnan(k) else repr(float(k))
+    _raises(ValueError, "k must be", shown, lobe, 0.5, 25.0, "power_k", k=k)
+    _raises(ValueError, "k must be", shown, cubicbrdf.power_k_lobe, 0.5, 25.0, k=k)
+
+
+@FUZZ
+@given(st.one_of(st.integers(-100, 0), st.sampled_from([1.5, "3", True, None, 2.0, 10**9])))
+def test_bad_table_sizes_name_n_max(n_max):
+    kinds = ValueError if isinstance(n_max, int) and not isinstance(n_max, bool) else TypeError
+    _raises(kinds, "n_max", str(n_max) if kinds is ValueError else repr(n_max), cubicbrdf.coefficient_table, n_max)
+
+
+@FEW
+@given(
+    st.sampled_from(["normal", "to_light", "to_viewer"]),
+    st.sampled_from([[np.inf, 0, 1], [0, np.nan, 1], [0.0, 0.0, 0.0], [0, 0, -np.inf]]),
+)
+def test_bad_directions_are_value_errors_naming_the_argument(arg, bad):
+    dirs = {"normal": [0, 0, 1], "to_light": [0, 0, 1], "to_viewer": [0, 0, 1], arg: bad}
+    shown = None if not np.all(np.isfinite(bad)) else "zero-length"
+    if shown is None:
+        shown = next(repr(float(v)) for v in bad if not np.isfinite(v))
+    _raises(ValueError, arg, shown, cubicbrdf.shade, dirs["normal"], dirs["to_light"], dirs["to_viewer"], 25)
+    _raises(ValueError, arg, shown, cubicbrdf.blinn_cosine, dirs["normal"], dirs["to_light"], dirs["to_viewer"])
+    _raises(ValueError, arg, shown, cubicbrdf.phong_cosine, dirs["normal"], dirs["to_light"], dirs["to_viewer"])
+
+
+@FEW
+@given(st.sampled_from(["k_a", "k_d", "k_s", "ambient", "light", "diffuse_color", "specular_color"]),
+       st.sampled_from([-1.0, np.nan, np.inf]))
+def test_bad_shading_coefficients_name_the_argument(arg, bad):
+    _raises(ValueError, arg, re.sub(r"\.0$", "", repr(bad)) if np.isfinite(bad) else None,
+            cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25, **{arg: bad})
+
+
+def test_every_public_name_is_fuzzed():
+    covered = {
+        "LOBE_METHODS", "RECOMMENDED_METHOD", "LobeModel", "__version__", "blinn_cosine", "coefficient_table",
+        "combined_lobe", "cubic_coefficients", "cubic_lobe", "cubic_stable_coefficients", "exact_lobe",
+        "half_vector", "lobe", "lobe_derivative", "mirror_direction", "phong_cosine", "power_k_lobe",
+        "rational4_coefficients", "rational4_lobe", "schlick_lobe", "sg_lobe", "shade", "split_gap",
+        "split_point", "table_row", "tail_coefficients", "tail_lobe", "tail_stable_coefficients",
+    }
+    assert set(cubicbrdf.__all__) == covered  # a new public name needs a property here
+    assert cubicbrdf.RECOMMENDED_METHOD in LOBE_METHODS
