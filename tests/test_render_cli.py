@@ -160,7 +160,7 @@ def test_without_gl_the_default_scene_fails_plainly(no_gl, tmp_path, capsys, mon
         (["--float-out", "f.tiff"], "must end in .npy or .exr"),
         (["--metrics", "m.csv"], "must end in .json"),
         (["-o", "no/such/folder/x.png"], "does not exist"),
-        (["--backend", "cpu"], "--backend cpu draws analytic spheres only"),
+        (["--backend", "cpu"], "--backend cpu: the cpu backend draws analytic spheres only"),
         (["--exposure", "99"], "exposure must be finite and within [-20, 20]"),
     ],
 )

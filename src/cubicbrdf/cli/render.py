@@ -15,7 +15,6 @@ import argparse
 import json
 import re
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -161,69 +160,26 @@ def _load_scene_with_progress(spec: str):
 # -- rendering --------------------------------------------------------------------------------------------
 
 
-class _Backend:
-    """One way to draw: the GL renderer or the CPU ray-caster, same interface."""
-
-    def __init__(self, kind: str, samples: int) -> None:
-        self.kind = kind
-        self.renderer = None
-        if kind == "gl":
-            from ..render.gl import Renderer
-
-            try:
-                self.renderer = Renderer(samples=samples)
-            except ValueError as exc:  # more samples than this context offers
-                raise UsageError(f"cubicbrdf render: --samples {samples}: {exc}") from None
-            self.samples = self.renderer.samples
-            dev = self.renderer.device
-            self.device = f"{dev['renderer']} ({dev['version']})"
-        else:
-            self.samples = 1
-            self.device = "numpy ray-caster (CPU)"
-
-    def render(self, scene, width: int, height: int) -> np.ndarray:
-        if self.renderer is not None:
-            return self.renderer.render(scene, width, height).linear
-        from ..render.cpu import render_cpu
-
-        return render_cpu(scene, width, height).linear
-
-    def close(self) -> None:
-        if self.renderer is not None:
-            self.renderer.release()
-            self.renderer = None
-
-
-def _open_backend(requested: str | None, scene, samples: int) -> _Backend:
+def _open_backend(requested: str | None, scene, samples: int):
+    from ..render.comparison import open_backend
     from ..render.context import GLUnavailableError
-    from ..render.cpu import cpu_unsupported
 
-    if requested == "cpu":
-        unsupported = cpu_unsupported(scene)
-        if unsupported:
-            raise UsageError(f"cubicbrdf render: --backend cpu draws analytic spheres only; scene {scene.name!r} also has "
-                             f"{', '.join(map(repr, unsupported))} (use --backend gl, or --scene spheres)")
-        return _Backend("cpu", 1)
     try:
-        return _Backend("gl", samples)
+        backend = open_backend(requested or "auto", scene, samples)
+    except ValueError as exc:  # cpu for a scene it cannot draw, or more samples than the context offers
+        option = "--samples" if "samples" in str(exc) else "--backend"
+        value = samples if option == "--samples" else requested
+        raise UsageError(f"cubicbrdf render: {option} {value}: {exc}") from None
     except GLUnavailableError as exc:
-        _err(f"no OpenGL: {exc}")
-        unsupported = cpu_unsupported(scene)
-        if unsupported:
-            raise _NoGL(f"the CPU renderer cannot stand in: it draws analytic spheres only, and scene {scene.name!r} "
-                        f"has {', '.join(map(repr, unsupported))}; install OpenGL as above (or try --scene spheres)") from None
+        raise _NoGL(f"no OpenGL: {exc}; install OpenGL as above (or try --scene spheres)") from None
+    if backend.fallback:
+        _err(f"no OpenGL: {backend.fallback}")
         _err("falling back to the CPU ray-caster (--backend cpu): same camera, lights, shading and tone map")
-        return _Backend("cpu", 1)
+    return backend
 
 
 class _NoGL(Exception):
     """No GL and no CPU fallback for this scene (exit code 1)."""
-
-
-def _label(model: str | None, options: dict[str, Any]) -> str:
-    if model is None:
-        return "scene materials"
-    return model + (f":{options['form']}" if options.get("form", "stable") != "stable" else "")
 
 
 def _format_metric(value: float | None, fmt: str) -> str:
@@ -298,10 +254,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
                  frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
-    from ..render.compare import compose_grid, difference_map, image_metrics, nice_ceiling
+    from ..render.comparison import compare_models, turntable
+    from ..render.comparison import model_label as _label
     from ..render.limits import check_render_exponents
     from ..render.scene import check_size
-    from ..render.tonemap import TONEMAPS, to_srgb8
+    from ..render.tonemap import TONEMAPS
 
     # every output path is checked (and a temporary file held beside it) before anything is loaded
     output_target = out.reserve(output, "-o")
@@ -310,13 +267,8 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     shown: list[tuple[str | None, dict[str, Any]]] = models if models is not None else [(None, {})]
     grid = len(shown) > 1
     want_metrics = grid or metrics_path is not None or main_job
-    renders = list(shown)
-    if want_metrics:  # exact is the reference: rendered even when not listed, and first
-        if ("exact", {}) in renders:
-            renders.remove(("exact", {}))
-        renders.insert(0, ("exact", {}))
-    panels = renders if grid else shown
-    compare_to_exact = [spec for spec in shown if spec != ("exact", {})]
+    # exact is the reference: rendered too (first) when there is anything to compare
+    rendered = len(shown) + (1 if want_metrics and ("exact", {}) not in shown else 0)
     float_targets: list[tuple[Path, str]] = []
     if float_out is not None:
         names = [(float_out, _label(*shown[0]))] if len(shown) == 1 else [
@@ -333,67 +285,31 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices
         raise UsageError(f"cubicbrdf render: unknown --tonemap {tonemap!r}")
     # refuse sizes that do not fit before anything is allocated
-    cols = len(panels)
+    cols = rendered if grid else 1
     grid_bytes = (2 * cols * width * (height + 40) * 3) if grid else width * height * 3
     try:
-        check_size(width, height, samples=args.samples, backend=args.backend or "gl", images=len(renders),
+        check_size(width, height, samples=args.samples, backend=args.backend or "gl", images=rendered,
                    extra_bytes=grid_bytes * (frames or 1))
     except ValueError as exc:
         raise UsageError(f"cubicbrdf render: --size {args.size}: {exc}") from None
 
     backend = _open_backend(args.backend, scene, args.samples)
+    options = dict(backend=backend, width=width, height=height, n=args.n, tonemap=tonemap, exposure=exposure)
     try:
-        def scene_for(spec: tuple[str | None, dict[str, Any]], camera=None):
-            model, options = spec
-            s = scene.with_overrides(model, args.n, **options) if model is not None else scene.with_overrides(None, args.n)
-            return s if camera is None else s.with_camera(camera)
-
-        def frame(camera=None) -> tuple[np.ndarray, dict, dict, dict]:
-            linear, times = {}, {}
-            for spec in renders:
-                t0 = time.perf_counter()
-                linear[_label(*spec)] = backend.render(scene_for(spec, camera), width, height)
-                times[_label(*spec)] = (time.perf_counter() - t0) * 1e3
-            images8 = {label: to_srgb8(img, tonemap, exposure) for label, img in linear.items()}
-            if not grid:
-                return images8[_label(*shown[0])], linear, images8, times
-            diffs = {_label(*spec): difference_map(linear["exact"], linear[_label(*spec)]) for spec in compare_to_exact}
-            return (linear, images8, diffs), linear, images8, times
-
-        def compose(parts, vmax) -> np.ndarray:
-            _, images8, diffs = parts
-            panel_list = [("exact (reference)" if _label(*s) == "exact" else _label(*s), images8[_label(*s)]) for s in panels]
-            diff_list = [None if _label(*s) == "exact" else (f"|{_label(*s)} - exact|", diffs[_label(*s)]) for s in panels]
-            n_text = f"n = {args.n:g} everywhere" if args.n is not None else "n from the scene"
-            title = f"scene {scene.name!r}, {n_text}, {width}x{height}, {backend.kind} ({backend.device.split(' (')[0]})"
-            return compose_grid(panel_list, diff_list, vmax, title=title)
-
         if frames is None:
-            result, linear, images8, times = frame()
-            out_image = result
-            if grid:
-                vmax = nice_ceiling(max((float(d.max()) for d in result[2].values()), default=0.0))
-                out_image = compose(result, vmax)
-            metrics = {}
-            if want_metrics:
-                for spec in compare_to_exact:
-                    label = _label(*spec)
-                    metrics[label] = image_metrics(linear["exact"], linear[label], tonemap, exposure,
-                                                   images8["exact"], images8[label])
+            result = compare_models(scene, shown, reference=want_metrics, **options)
+            times, metrics = result.render_ms, result.metrics
             bench = None
             if args.benchmark:
-                bench = _benchmark(backend, scene_for(shown[0]), width, height, args.benchmark)
+                model, model_options = shown[0]
+                bench = _benchmark(backend, scene.with_overrides(model, args.n, **(model_options if model else {})),
+                                   width, height, args.benchmark)
                 bench["cold_ms"] = times[_label(*shown[0])]  # its first render above: compiles, uploads
-            out.write(output_target, _png_writer(out_image))
+            out.write(output_target, _png_writer(result.image))
             for path, label in float_targets:
-                out.write(path, _float_writer(path, linear[label]))
+                out.write(path, _float_writer(path, result.linear[label]))
             if metrics_target is not None:
-                doc = {
-                    "scene": scene.name, "size": [width, height], "backend": backend.kind, "device": backend.device,
-                    "samples": backend.samples, "tonemap": tonemap, "exposure": exposure, "n": args.n,
-                    "reference": "exact", "models": metrics, "render_ms": times,
-                    "notes": "max_abs_linear/mean_abs_linear: linear images; psnr_db (null = identical) and flip: 8-bit sRGB images",
-                }
+                doc = result.to_json()
                 if bench is not None:
                     doc["benchmark"] = bench
                 out.write(metrics_target, _json_writer(doc))
@@ -401,21 +317,12 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
             from rich.console import Console
             from rich.progress import Progress
 
-            images = []
-            vmax = None
-            with Progress(console=Console(stderr=True), transient=False) as progress:
-                task = progress.add_task(f"turntable, {frames} frames", total=frames)
-                for k in range(frames):
-                    camera = scene.camera.orbit(360.0 * k / frames)
-                    result, _, _, times = frame(camera)
-                    if grid:
-                        if vmax is None:  # one scale for the whole animation, from its first frame
-                            vmax = nice_ceiling(max((float(d.max()) for d in result[2].values()), default=0.0))
-                        result = compose(result, vmax)
-                    images.append(result)
-                    progress.advance(task)
+            with Progress(console=Console(stderr=True), transient=False) as bar:
+                task = bar.add_task(f"turntable, {frames} frames", total=frames)
+                images, last = turntable(scene, shown, frames, progress=lambda done, total: bar.update(task, completed=done),
+                                         **options)
+            times, metrics = last.render_ms, {}
             out.write(output_target, _animation_writer(output, images, args.fps))
-            metrics = {}
     finally:
         backend.close()
     written = out.commit()  # all outputs together, or none
@@ -435,7 +342,7 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     return 0
 
 
-def _benchmark(backend: _Backend, scene, width: int, height: int, frames: int) -> dict[str, float]:
+def _benchmark(backend, scene, width: int, height: int, frames: int) -> dict[str, float]:
     from ..render.gl import time_frames
 
     # time_frames only calls .render(scene, width, height): the CPU backend times the same way

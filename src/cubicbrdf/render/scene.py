@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_exponent, check_choice, check_positive_int
+from .._checks import as_exponent, check_choice
 from ..geometry import COSINES
 from ..lobes import get_model
 from .meshes import Mesh, load_mesh_file, plane_mesh, teapot_mesh, torus_mesh

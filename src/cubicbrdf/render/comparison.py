@@ -1,0 +1,318 @@
+r"""The comparison workflow: one scene rendered with several lobe models, measured against ``exact``.
+
+What ``cubicbrdf render`` does, as a library call::
+
+    from cubicbrdf.render import builtin_scene, compare_models, open_backend
+
+    with open_backend("auto", builtin_scene("default")) as backend:
+        result = compare_models(builtin_scene("default"), ["exact", "combined", "schlick"], backend=backend)
+    result.image          # the labelled grid with difference heat maps (uint8 sRGB)
+    result.metrics        # per model: max/mean |d| linear, PSNR, FLIP against exact
+
+A model is given as a name (``"combined"``), a ``MODEL:FORM`` name
+(``"combined:monomial"``) or a pair ``(name, options)``; ``None`` keeps the
+scene's own materials. The reference is ``exact`` (:math:`x^n`, the same
+cosine), rendered first whenever there is something to compare.
+
+Public objects: :class:`Backend`, :func:`open_backend`, :class:`Comparison`,
+:func:`compare_models`, :func:`turntable`, :func:`model_label`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .compare import compose_grid, difference_map, image_metrics, nice_ceiling
+from .context import GLUnavailableError
+from .limits import check_render_exponents
+from .tonemap import to_srgb8
+
+__all__ = ["BACKENDS", "Backend", "Comparison", "compare_models", "model_label", "open_backend", "turntable"]
+
+BACKENDS = ("auto", "gl", "cpu")
+REFERENCE = ("exact", {})
+ModelSpec = tuple[str | None, Mapping[str, Any]]
+
+
+def model_label(model: str | None, options: Mapping[str, Any] | None = None) -> str:
+    """The label of a model in grids and metrics: the name, ``:form`` for a non-default form.
+
+    Examples
+    --------
+    >>> model_label("combined", {"form": "monomial"}), model_label("exact"), model_label(None)
+    ('combined:monomial', 'exact', 'scene materials')
+    """
+    if model is None:
+        return "scene materials"
+    options = options or {}
+    return model + (f":{options['form']}" if options.get("form", "stable") != "stable" else "")
+
+
+def _spec(model: Any) -> ModelSpec:
+    if model is None:
+        return (None, {})
+    if isinstance(model, tuple):
+        name, options = model
+        return (None if name is None else str(name), dict(options))
+    name, _, form = str(model).partition(":")
+    return (name, {"form": form} if form else {})
+
+
+class Backend:
+    """One way to draw a scene: the GL renderer or the CPU ray-caster, one interface.
+
+    Use :func:`open_backend`; ``close()`` (or ``with``) releases the GL objects.
+
+    Attributes
+    ----------
+    kind : {"gl", "cpu"}
+    samples : int
+        MSAA samples a pixel (1 on the CPU).
+    device : str
+        What draws: the GL renderer and version, or the CPU ray-caster.
+    fallback : str or None
+        Why the CPU stands in for GL, when ``open_backend("auto")`` found no GL.
+    """
+
+    def __init__(self, kind: str, samples: int = 4, fallback: str | None = None) -> None:
+        self.kind, self.fallback, self.renderer = kind, fallback, None
+        if kind == "gl":
+            from .gl import Renderer
+
+            self.renderer = Renderer(samples=samples)
+            self.samples = self.renderer.samples
+            dev = self.renderer.device
+            self.device = f"{dev['renderer']} ({dev['version']})"
+        else:
+            self.samples = 1
+            self.device = "numpy ray-caster (CPU)"
+
+    def render(self, scene: Any, width: int, height: int) -> np.ndarray:
+        """The linear float32 (H, W, 3) image of ``scene``."""
+        if self.renderer is not None:
+            return self.renderer.render(scene, width, height).linear
+        from .cpu import render_cpu
+
+        return render_cpu(scene, width, height).linear
+
+    def close(self) -> None:
+        """Release the GL renderer (and its context); safe to call twice."""
+        if self.renderer is not None:
+            self.renderer.release()
+            self.renderer = None
+
+    def __enter__(self) -> Backend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def open_backend(kind: str = "auto", scene: Any = None, samples: int = 4) -> Backend:
+    """Open a backend for ``scene``.
+
+    Parameters
+    ----------
+    kind : {"auto", "gl", "cpu"}
+        ``gl``: OpenGL or :class:`GLUnavailableError`; ``cpu``: the
+        ray-caster, ``ValueError`` if ``scene`` has more than analytic
+        spheres; ``auto``: GL, and without GL the CPU where it can draw
+        ``scene`` (the reason is kept in :attr:`Backend.fallback`).
+    samples : int
+        MSAA samples for GL (a power of two the context supports).
+    """
+    from .cpu import cpu_unsupported
+
+    if kind not in BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(map(repr, BACKENDS))}, got {kind!r}")
+    unsupported = cpu_unsupported(scene) if scene is not None else []
+    if kind == "cpu":
+        if unsupported:
+            raise ValueError(f"the cpu backend draws analytic spheres only; scene {scene.name!r} also has "
+                             f"{', '.join(map(repr, unsupported))} (use the gl backend, or the spheres scene)")
+        return Backend("cpu")
+    try:
+        return Backend("gl", samples)
+    except GLUnavailableError as exc:
+        if kind == "gl":
+            raise
+        if unsupported:
+            raise GLUnavailableError(f"{exc}; the CPU renderer cannot stand in: it draws analytic spheres only, and "
+                                     f"scene {scene.name!r} has {', '.join(map(repr, unsupported))}") from None
+        return Backend("cpu", fallback=str(exc))
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The renders of one comparison and their metrics against ``exact``.
+
+    Attributes
+    ----------
+    shown : list of str
+        Labels of the requested models, in order.
+    panels : list of str
+        Labels in the grid: ``exact`` first when it was rendered, then the others.
+    linear, images8 : dict
+        Per label: the linear float32 image and its 8-bit sRGB version.
+    differences : dict
+        Per label other than ``exact``: :func:`~cubicbrdf.render.compare.difference_map` against it.
+    metrics : dict
+        Per label other than ``exact``: :func:`~cubicbrdf.render.compare.image_metrics`.
+    render_ms : dict
+        Per label: wall-clock milliseconds of its render (the first compiles shaders).
+    """
+
+    scene_name: str
+    width: int
+    height: int
+    n: float | None
+    tonemap: str
+    exposure: float
+    backend: str
+    device: str
+    samples: int
+    shown: list[str]
+    panels: list[str]
+    linear: dict[str, np.ndarray]
+    images8: dict[str, np.ndarray]
+    differences: dict[str, np.ndarray] = field(default_factory=dict)
+    metrics: dict[str, dict[str, Any]] = field(default_factory=dict)
+    render_ms: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def vmax(self) -> float:
+        """The shared end of the heat maps' scale: :func:`nice_ceiling` of the largest difference."""
+        return nice_ceiling(max((float(d.max()) for d in self.differences.values()), default=0.0))
+
+    def grid(self, vmax: float | None = None) -> np.ndarray:
+        """The labelled grid: every panel over its heat map against ``exact`` (uint8 sRGB)."""
+        panels = [("exact (reference)" if label == "exact" else label, self.images8[label]) for label in self.panels]
+        diffs = [None if label == "exact" else (f"|{label} - exact|", self.differences[label]) for label in self.panels]
+        n_text = f"n = {self.n:g} everywhere" if self.n is not None else "n from the scene"
+        title = (f"scene {self.scene_name!r}, {n_text}, {self.width}x{self.height}, "
+                 f"{self.backend} ({self.device.split(' (')[0]})")
+        return compose_grid(panels, diffs, self.vmax if vmax is None else vmax, title=title)
+
+    @property
+    def image(self) -> np.ndarray:
+        """What ``cubicbrdf render`` writes: the grid for several models, else the one model's image."""
+        return self.grid() if len(self.shown) > 1 else self.images8[self.shown[0]]
+
+    def to_json(self) -> dict[str, Any]:
+        """The metrics document of ``cubicbrdf render --metrics``."""
+        return {
+            "scene": self.scene_name, "size": [self.width, self.height], "backend": self.backend,
+            "device": self.device, "samples": self.samples, "tonemap": self.tonemap, "exposure": self.exposure,
+            "n": self.n, "reference": "exact", "models": self.metrics, "render_ms": self.render_ms,
+            "notes": "max_abs_linear/mean_abs_linear: linear images; psnr_db (null = identical) and flip: 8-bit sRGB images",
+        }
+
+
+def _plan(models: Sequence[Any], reference: bool) -> tuple[list[ModelSpec], list[ModelSpec], list[ModelSpec]]:
+    """(shown, rendered, panels): the requested specs, those rendered (exact first) and the grid's."""
+    shown: list[ModelSpec] = []
+    for model in models:
+        spec = _spec(model)
+        if spec not in shown:
+            shown.append(spec)
+    if not shown:
+        raise ValueError("models must name at least one model")
+    rendered = list(shown)
+    if reference or len(shown) > 1:
+        if REFERENCE in rendered:
+            rendered.remove(REFERENCE)
+        rendered.insert(0, REFERENCE)
+    panels = rendered if len(shown) > 1 else shown
+    return shown, rendered, panels
+
+
+def _scene_for(scene: Any, spec: ModelSpec, n: float | None, camera: Any = None) -> Any:
+    model, options = spec
+    s = scene.with_overrides(model, n, **options) if model is not None else scene.with_overrides(None, n)
+    return s if camera is None else s.with_camera(camera)
+
+
+def compare_models(scene: Any, models: Sequence[Any], *, backend: Backend, width: int = 640, height: int = 360,
+                   n: float | None = None, tonemap: str | None = None, exposure: float | None = None,
+                   camera: Any = None, reference: bool = False) -> Comparison:
+    """Render ``scene`` with each model and compare each with ``exact``.
+
+    Parameters
+    ----------
+    scene : Scene
+    models : sequence
+        Model names, ``MODEL:FORM`` names, ``(name, options)`` pairs or
+        ``None`` (the scene's materials); duplicates are dropped.
+    backend : Backend
+        From :func:`open_backend` (the caller closes it).
+    width, height : int
+        Size of one panel.
+    n : float, optional
+        Exponent for every object (default: each material's own).
+    tonemap, exposure : optional
+        Display transform of the 8-bit images (default: the scene's).
+    camera : Camera, optional
+        Another viewpoint (turntables).
+    reference : bool, default False
+        Render ``exact`` and the metrics even for one model (always done for several).
+
+    Returns
+    -------
+    Comparison
+    """
+    shown, rendered, panels = _plan(models, reference)
+    check_render_exponents(scene.with_overrides(None, n))
+    tonemap = scene.tonemap if tonemap is None else tonemap
+    exposure = scene.exposure if exposure is None else exposure
+    linear, times = {}, {}
+    for spec in rendered:
+        label = model_label(*spec)
+        t0 = time.perf_counter()
+        linear[label] = backend.render(_scene_for(scene, spec, n, camera), width, height)
+        times[label] = (time.perf_counter() - t0) * 1e3
+    images8 = {label: to_srgb8(img, tonemap, exposure) for label, img in linear.items()}
+    differences, metrics = {}, {}
+    if "exact" in linear:
+        for spec in shown:
+            label = model_label(*spec)
+            if label == "exact":
+                continue
+            differences[label] = difference_map(linear["exact"], linear[label])
+            metrics[label] = image_metrics(linear["exact"], linear[label], tonemap, exposure,
+                                           images8["exact"], images8[label])
+    return Comparison(
+        scene_name=scene.name, width=width, height=height, n=n, tonemap=tonemap, exposure=exposure,
+        backend=backend.kind, device=backend.device, samples=backend.samples,
+        shown=[model_label(*s) for s in shown], panels=[model_label(*s) for s in panels],
+        linear=linear, images8=images8, differences=differences, metrics=metrics, render_ms=times,
+    )
+
+
+def turntable(scene: Any, models: Sequence[Any], frames: int, *, backend: Backend, width: int = 640,
+              height: int = 360, n: float | None = None, tonemap: str | None = None, exposure: float | None = None,
+              progress: Callable[[int, int], None] | None = None) -> tuple[list[np.ndarray], Comparison]:
+    """``frames`` images of the camera orbiting the scene's target once (grids for several models).
+
+    One heat-map scale for the whole animation, from its first frame.
+    ``progress(done, frames)`` is called after each frame. Returns the uint8
+    images and the last frame's :class:`Comparison`.
+    """
+    images: list[np.ndarray] = []
+    vmax = None
+    last = None
+    for k in range(frames):
+        last = compare_models(scene, models, backend=backend, width=width, height=height, n=n, tonemap=tonemap,
+                              exposure=exposure, camera=scene.camera.orbit(360.0 * k / frames))
+        if len(last.shown) > 1:
+            vmax = last.vmax if vmax is None else vmax
+            images.append(last.grid(vmax))
+        else:
+            images.append(last.image)
+        if progress is not None:
+            progress(k + 1, frames)
+    return images, last
