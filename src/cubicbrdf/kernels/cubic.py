@@ -22,7 +22,7 @@ def stable_piece(x, inv_s, h1, h2):
     one = type(x)(1)
     t = (one - x) * inv_s
     f = x * (one + t * (h1 + t * h2))
-    return f if x > type(x)(0) else x  # exactly 0 at x = 0, also where t*t overflows
+    return x if x == type(x)(0) else f  # exactly 0 at x = 0, also where t*t overflows
 
 
 @njit(inline="always")

@@ -57,7 +57,7 @@ def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     # inf: the combined lobe never selects it there. At x = 0 (where t*t may
     # overflow, and 0 * inf is NaN) it is x itself, 0, exactly.
     with np.errstate(over="ignore", invalid="ignore"):
-        return np.where(x > 0, x * (1 + t * (h1 + t * h2)), x)
+        return np.where(x == 0, x, x * (1 + t * (h1 + t * h2)))
 
 
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
