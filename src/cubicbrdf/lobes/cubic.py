@@ -19,8 +19,8 @@ Two forms of the same polynomial:
   a, b, c are O(n^2) with alternating signs, so in float32 it cancels
   catastrophically for large n (errors ~1e-3 at n = 256, O(1) at n = 10^4).
   Its coefficients are cast as a shader would, so once one overflows the
-  dtype (float16 from n ~ 320, float32 from n ~ 1.6e19, float64 from
-  n ~ 1e154) the form gives inf or NaN -- on both backends identically,
+  dtype (float16 from n ~ 322, float32 from n ~ 2.3e19, float64 from
+  n ~ 1.7e154) the form gives inf or NaN -- on both backends identically,
   bit for bit, and without a RuntimeWarning.
 
 References
