@@ -40,7 +40,7 @@ def test_bench_rejects_bad_arguments(capsys):
     assert main(["bench", "--size", "0"]) == 2
     assert "--size must be in [1, 2**28], got 0" in capsys.readouterr().err
     assert main(["bench", "--quick", "--only", "gpu"]) == 2
-    assert "--only takes cpu, gl, frame, got 'gpu'" in capsys.readouterr().err
+    assert "--only takes cpu, gl, frame, mesh, got 'gpu'" in capsys.readouterr().err
 
 
 def test_config_validation():

@@ -118,7 +118,7 @@ def no_gl(monkeypatch):
     def refuse(*args, **kwargs):
         raise GLUnavailableError("no OpenGL 3.3 context through EGL: libEGL.so.1 not loaded. apt-get install -y libegl1 ...")
 
-    monkeypatch.setattr("cubicbrdf.render.gl.create_context", refuse)
+    monkeypatch.setattr("cubicbrdf.render.resources.create_context", refuse)
 
 
 def test_without_gl_spheres_fall_back_to_the_cpu(no_gl, tmp_path, capsys):

@@ -73,7 +73,7 @@ def test_cpu_refuses_meshes_and_auto_falls_back(monkeypatch):
     def no_gl(*args, **kwargs):
         raise GLUnavailableError("found 0 devices (simulated)")
 
-    monkeypatch.setattr("cubicbrdf.render.gl.create_context", no_gl)
+    monkeypatch.setattr("cubicbrdf.render.resources.create_context", no_gl)
     with open_backend("auto", SPHERES) as backend:
         assert backend.kind == "cpu" and "found 0 devices" in backend.fallback
     with pytest.raises(GLUnavailableError, match="cannot stand in"):

@@ -173,3 +173,27 @@ def test_owned_context_through_the_one_factory(gl):
         assert r.render(scene_for("exact"), 8, 8).linear.shape == (8, 8, 3)
     with pytest.raises(ValueError, match="samples must be an integer >= 1"):
         Renderer(gl, samples=0)
+
+
+@pytest.mark.gl
+def test_one_owner_of_gl_objects_and_nothing_leaks(gl):
+    from cubicbrdf.glsl.device import GLLobeEvaluator
+    from cubicbrdf.render.resources import GLResources
+
+    with Renderer(gl, samples=4) as r:
+        scene = builtin_scene("spheres")
+        r.render(scene, 32, 24)
+        alive = r.gl.count
+        r.render(scene, 48, 20)  # a new size replaces the targets, it does not add to them
+        r.render(scene, 32, 24)
+        assert r.gl.count == alive
+    assert r.gl.count == 0 and gl.error == "GL_NO_ERROR"
+    with GLLobeEvaluator(gl) as ev:
+        ev.evaluate(np.linspace(0, 1, 5, dtype=np.float32), 25.0, "combined")
+        ev.evaluate(np.linspace(0, 1, 7, dtype=np.float32), 25.0, "combined")
+        assert ev.gl.count == 1  # the program only: textures and framebuffers of a run are released
+    assert ev.gl.count == 0
+    with GLResources(gl) as res:
+        res.framebuffer([res.texture((4, 4), 4)])
+        assert res.count == 2
+    assert res.count == 0 and not gl.error != "GL_NO_ERROR"

@@ -206,7 +206,7 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
         the "load" variant.
     """
     from .glsl import library_source, shader_lobe, shader_uniforms
-    from .glsl.device import VERTEX_SHADER
+    from .render.resources import GLResources
 
     width, height = config.gl_size
     lights = config.gl_lights
@@ -214,15 +214,14 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
     to_light = rng.normal(size=(lights, 3))
     to_light[:, 2] = np.abs(to_light[:, 2]) * 2
     to_light /= np.linalg.norm(to_light, axis=1, keepdims=True)
-    colour = ctx.texture((width, height), 4, dtype="f4")
-    fbo = ctx.framebuffer(color_attachments=[colour])  # no depth buffer: nothing can be rejected
+    gl = GLResources(ctx)
+    colour = gl.texture((width, height), 4, dtype="f4")
+    fbo = gl.framebuffer([colour])  # no depth buffer: nothing can be rejected
     ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)  # state a renderer may have left on
-    owned: list[Any] = []
 
     def drawer(source: str, uniforms: dict[str, Any]) -> Callable[[], None]:
-        prog = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
-        vao = ctx.vertex_array(prog, [])
-        owned.extend([vao, prog])
+        prog = gl.fullscreen_program(source)
+        vao = gl.vertex_array(prog, [])
         prog["u_to_light"].write(to_light.astype("f4").tobytes())
         prog["u_size"].value = (float(width), float(height))
         for name, value in uniforms.items():
@@ -264,11 +263,7 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
                     out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
         return out
     finally:
-        ctx.detect_framebuffer(0).use()
-        for obj in owned:
-            obj.release()
-        fbo.release()
-        colour.release()
+        gl.close()
 
 
 # ----------------------------------------------------------------------------- frames

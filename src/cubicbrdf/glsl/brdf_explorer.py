@@ -20,6 +20,7 @@ side-by-side comparison), ``specColor``; with ``model="all"`` also ``model``
 from __future__ import annotations
 
 import re
+from importlib import resources
 from string import Template
 
 from .._checks import normalise_name
@@ -110,19 +111,9 @@ def brdf_file(model: str = "combined") -> str:
         legend = "\n".join(f"// model {i}: {m} ({get_model(m).label})" for i, m in enumerate(methods))
     keys = [lobe.key for lobe in lobes]  # library_source adds the files combined.glsl calls
     selector = "\n    int m = int(model + 0.5);" if len(methods) > 1 else ""
-    shader = f"""{library_source(keys)}
-{_needed_from_n(calls)}
-
-{legend}
-vec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )
-{{
-    // no highlight when the light or the viewer is below the surface
-    if (dot(N, L) <= 0.0 || dot(N, V) <= 0.0)
-        return vec3(0.0);
-    float x = max(dot(N, normalize(L + V)), 0.0);{selector}
-    float f = useApproximation ? {approx} : pow(x, n);
-    return specColor * f;
-}}"""
+    template = resources.files(__package__).joinpath("templates", "brdf_explorer.glsl.tmpl").read_text()
+    shader = Template(template).substitute(library=library_source(keys), from_n=_needed_from_n(calls), legend=legend,
+                                           selector=selector, approx=approx).rstrip("\n")
     text = "analytic\n\n::begin parameters\n" + "\n".join(params) + "\n::end parameters\n\n"
     text += "::begin shader\n" + shader + "\n::end shader\n"
     return text

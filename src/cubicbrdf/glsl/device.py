@@ -8,32 +8,24 @@ lobe values come back from an R32F colour attachment.
 
 from __future__ import annotations
 
+from importlib import resources
+from string import Template
 from typing import Any
 
 import numpy as np
 
 from . import library_source, shader_lobe, shader_uniforms
 
-__all__ = ["VERTEX_SHADER", "GLLobeEvaluator"]
+__all__ = ["GLLobeEvaluator", "evaluator_source"]
 
-VERTEX_SHADER = """#version 330 core
-void main() {
-    // one triangle that covers the viewport
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
 
-_FRAGMENT = """#version 330 core
-{library}
-uniform sampler2D u_x;
-uniform {struct} u_lobe;
-out float result;
-void main() {{
-    float x = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).r;
-    result = {function}(x, u_lobe);
-}}
-"""
+def evaluator_source(key: str) -> str:
+    """The fragment shader that evaluates shader lobe ``key`` once per texel (templates/evaluate.frag.tmpl)."""
+    from . import SHADER_LOBES
+
+    lobe = SHADER_LOBES[key]
+    template = resources.files(__package__).joinpath("templates", "evaluate.frag.tmpl").read_text()
+    return Template(template).substitute(library=library_source([key]), struct=lobe.struct, function=lobe.function)
 
 
 class GLLobeEvaluator:
@@ -42,23 +34,23 @@ class GLLobeEvaluator:
     Parameters
     ----------
     ctx : moderngl.Context
-        From :func:`cubicbrdf.render.context.create_context` (not owned).
+        From :func:`cubicbrdf.render.context.create_context` (not owned); its
+        objects are made through a :class:`~cubicbrdf.render.resources.GLResources`.
     width : int
         Row length of the textures the values are packed into.
     """
 
     def __init__(self, ctx: Any, width: int = 1024) -> None:
+        from ..render.resources import GLResources
+
+        self.gl = GLResources(ctx)
         self.ctx = ctx
         self.width = int(width)
         self._programs: dict[str, Any] = {}
 
     def _program(self, key: str) -> Any:
         if key not in self._programs:
-            from . import SHADER_LOBES
-
-            lobe = SHADER_LOBES[key]
-            source = _FRAGMENT.format(library=library_source([key]), struct=lobe.struct, function=lobe.function)
-            self._programs[key] = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
+            self._programs[key] = self.gl.fullscreen_program(evaluator_source(key))
         return self._programs[key]
 
     def evaluate(self, x: Any, n: float, method: str = "combined", **options: Any) -> np.ndarray:
@@ -92,11 +84,12 @@ class GLLobeEvaluator:
         for name, value in uniforms.items():
             if name in prog:
                 prog[name].value = value
-        src = self.ctx.texture((self.width, rows), comps, packed.tobytes(), dtype="f4")
+        gl = self.gl
+        src = gl.texture((self.width, rows), comps, packed.tobytes(), dtype="f4")
         src.filter = (self.ctx.NEAREST, self.ctx.NEAREST)
-        dst = self.ctx.texture((self.width, rows), out_components, dtype="f4")
-        fbo = self.ctx.framebuffer(color_attachments=[dst])
-        vao = self.ctx.vertex_array(prog, [])
+        dst = gl.texture((self.width, rows), out_components, dtype="f4")
+        fbo = gl.framebuffer([dst])
+        vao = gl.vertex_array(prog, [])
         try:
             fbo.use()
             self.ctx.viewport = (0, 0, self.width, rows)
@@ -106,13 +99,7 @@ class GLLobeEvaluator:
             vao.render(vertices=3)
             raw = np.frombuffer(fbo.read(components=out_components, dtype="f4"), np.float32)
         finally:
-            # unbind before deleting: moderngl would otherwise re-bind the deleted
-            # framebuffer on the next framebuffer call (GL_INVALID_OPERATION)
-            self.ctx.detect_framebuffer(0).use()
-            vao.release()
-            fbo.release()
-            dst.release()
-            src.release()
+            gl.release(vao, fbo, dst, src)
         out = raw.reshape(-1, out_components)[: flat.shape[0]]
         return out.reshape(inputs.shape[:-1] + (out_components,)).copy()
 
@@ -120,13 +107,12 @@ class GLLobeEvaluator:
         """Compile a fragment shader (with the full-screen vertex shader); owned by this evaluator."""
         key = f"custom:{hash(fragment_shader)}"
         if key not in self._programs:
-            self._programs[key] = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=fragment_shader)
+            self._programs[key] = self.gl.fullscreen_program(fragment_shader)
         return self._programs[key]
 
     def release(self) -> None:
         """Release every program and vertex array this evaluator created."""
-        for prog in self._programs.values():
-            prog.release()
+        self.gl.close()
         self._programs.clear()
 
     def __enter__(self) -> GLLobeEvaluator:

@@ -28,14 +28,14 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 from string import Template
 from typing import Any
 
 import numpy as np
 
 from ..glsl import library_source, shader_lobe, shader_uniforms
-from .context import create_context, describe_context, supported_samples
+from .context import describe_context, supported_samples
+from .resources import GLResources, shader_file
 from .meshes import Mesh, sphere_proxy_mesh
 from .scene import MAX_LIGHTS, Material, Scene, Sphere, check_size
 
@@ -62,15 +62,11 @@ class RenderResult:
 
 
 @cache
-def _shader_file(name: str) -> str:
-    return resources.files(__package__).joinpath(f"shaders/{name}").read_text()
-
-
 def _fragment_source(lobe_key: str, sphere: bool) -> str:
     from ..glsl import SHADER_LOBES
 
     lobe = SHADER_LOBES[lobe_key]
-    return Template(_shader_file("scene.frag")).substitute(
+    return Template(shader_file("scene.frag")).substitute(
         defines="#define CUBICBRDF_SPHERE 1" if sphere else "",
         library=library_source([lobe_key]),
         max_lights=MAX_LIGHTS,
@@ -114,13 +110,12 @@ class Renderer:
             raise ValueError(f"samples must be an integer >= 1, got {samples!r}")
         if samples & (samples - 1):
             raise ValueError(f"samples must be a power of two (1, 2, 4, ...), got {samples}")
-        self._owns_ctx = ctx is None
-        self.ctx = create_context() if ctx is None else ctx
+        self.gl = GLResources(ctx)  # owns every GL object made here (and the context, when it made it)
+        self.ctx = self.gl.ctx
         max_samples = supported_samples(self.ctx)
         if samples > max_samples:
             device = describe_context(self.ctx)["renderer"]
-            if self._owns_ctx:
-                self.ctx.release()
+            self.gl.close()
             raise ValueError(f"samples={samples}: this OpenGL context ({device}) supports at most {max_samples} "
                              "samples a pixel")
         self.samples = int(samples)
@@ -143,16 +138,14 @@ class Renderer:
     def _program(self, lobe_key: str, sphere: bool) -> Any:
         key = (lobe_key, sphere)
         if key not in self._programs:
-            self._programs[key] = self.ctx.program(
-                vertex_shader=_shader_file("scene.vert"), fragment_shader=_fragment_source(lobe_key, sphere)
-            )
+            self._programs[key] = self.gl.program(shader_file("scene.vert"), _fragment_source(lobe_key, sphere))
         return self._programs[key]
 
     def _mesh_buffers(self, key: Any, mesh: Mesh) -> tuple[Any, Any]:
         if key not in self._meshes:
             interleaved = np.hstack([mesh.positions, mesh.normals]).astype(np.float32)
-            vbo = self.ctx.buffer(interleaved.tobytes())
-            ibo = self.ctx.buffer(mesh.faces.astype(np.uint32).tobytes())
+            vbo = self.gl.buffer(interleaved.tobytes())
+            ibo = self.gl.buffer(mesh.faces.astype(np.uint32).tobytes())
             self._meshes[key] = (mesh, vbo, ibo)  # the mesh is kept so that id(mesh) stays unique
         _, vbo, ibo = self._meshes[key]
         return vbo, ibo
@@ -164,43 +157,32 @@ class Renderer:
             prog = self._programs[prog_key]
             # the sphere program computes normals itself, and its compiler drops in_normal
             layout = (vbo, "3f 3f", "in_position", "in_normal") if "in_normal" in prog else (vbo, "3f 3x4", "in_position")
-            self._vaos[key] = self.ctx.vertex_array(prog, [layout], index_buffer=ibo, index_element_size=4)
+            self._vaos[key] = self.gl.vertex_array(prog, [layout], index_buffer=ibo, index_element_size=4)
         return self._vaos[key]
 
     def _ensure_targets(self, width: int, height: int) -> None:
         if self._size == (width, height):
             return
         self._release_targets()
-        ctx = self.ctx
-        # moderngl re-binds the previous framebuffer after making one: if that one was
-        # deleted (by anyone sharing the context) GL reports GL_INVALID_OPERATION
-        self._unbind()
-        resolved = ctx.renderbuffer((width, height), 4, dtype="f4")
+        gl = self.gl
+        resolved = gl.renderbuffer((width, height), 4, dtype="f4")
         self._targets["resolved"] = resolved
         if self.samples > 1:
-            colour = ctx.renderbuffer((width, height), 4, samples=self.samples, dtype="f4")
-            depth = ctx.depth_renderbuffer((width, height), samples=self.samples)
+            colour = gl.renderbuffer((width, height), 4, samples=self.samples, dtype="f4")
+            depth = gl.depth_renderbuffer((width, height), samples=self.samples)
             self._targets.update(ms_colour=colour, ms_depth=depth)
-            self._targets["ms_fbo"] = ctx.framebuffer(color_attachments=[colour], depth_attachment=depth)
-            self._targets["fbo"] = ctx.framebuffer(color_attachments=[resolved])
+            self._targets["ms_fbo"] = gl.framebuffer([colour], depth)
+            self._targets["fbo"] = gl.framebuffer([resolved])
         else:
-            depth = ctx.depth_renderbuffer((width, height))
+            depth = gl.depth_renderbuffer((width, height))
             self._targets["depth"] = depth
-            self._targets["fbo"] = ctx.framebuffer(color_attachments=[resolved], depth_attachment=depth)
+            self._targets["fbo"] = gl.framebuffer([resolved], depth)
         self._readback = np.empty((height, width, 4), np.float32)
         self._size = (width, height)
 
-    def _unbind(self) -> None:
-        """Bind the default framebuffer (0): never leave a deleted framebuffer bound."""
-        self.ctx.detect_framebuffer(0).use()
-
     def _release_targets(self) -> None:
-        if self._targets:
-            self._unbind()
-        for name in ("ms_fbo", "fbo", "ms_colour", "ms_depth", "depth", "resolved"):
-            obj = self._targets.pop(name, None)
-            if obj is not None:
-                obj.release()
+        self.gl.release(*(self._targets.pop(name, None)
+                          for name in ("ms_fbo", "fbo", "ms_colour", "ms_depth", "depth", "resolved")))
         self._size = None
         self._readback = None
 
@@ -296,20 +278,14 @@ class Renderer:
         """Free every GL object this renderer made (and its context, if it made it). Safe to call twice."""
         if self._released:
             return
-        self._release_targets()
-        for vao in self._vaos.values():
-            vao.release()
-        for _, vbo, ibo in self._meshes.values():
-            vbo.release()
-            ibo.release()
-        for prog in self._programs.values():
-            prog.release()
+        self.gl.close()
+        self._targets.clear()
         self._vaos.clear()
         self._meshes.clear()
         self._programs.clear()
+        self._size = None
+        self._readback = None
         self._released = True
-        if self._owns_ctx:
-            self.ctx.release()
 
     def __enter__(self) -> Renderer:
         return self
