@@ -83,3 +83,14 @@ def test_cpu_refuses_meshes_and_auto_falls_back(monkeypatch):
 def test_labels():
     assert model_label("combined", {"form": "stable"}) == "combined"
     assert model_label("cubic", {"form": "monomial"}) == "cubic:monomial"
+
+
+def test_both_renderers_refuse_exponents_beyond_the_limit(gl_context):
+    from cubicbrdf.render.cpu import render_cpu
+    from cubicbrdf.render.gl import Renderer
+
+    mirror = SPHERES.with_overrides(None, 1e11)
+    with pytest.raises(ValueError, match="above the renderers' limit of 1e\\+10"):
+        render_cpu(mirror, 8, 8)
+    with Renderer(gl_context) as r, pytest.raises(ValueError, match="above the renderers' limit"):
+        r.render(mirror, 8, 8)

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..shading import shade
+from .limits import check_render_exponents
 from .scene import Scene, Sphere, check_size
 
 __all__ = ["CpuRenderResult", "cpu_unsupported", "render_cpu"]
@@ -91,6 +92,7 @@ def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
         raise ValueError(f"the CPU renderer draws analytic spheres only; scene {scene.name!r} also has "
                          f"{', '.join(map(repr, unsupported))} (use the GL backend)")
     width, height = check_size(width, height, samples=1, backend="cpu")
+    check_render_exponents(scene)
     cam = scene.camera
     eye = np.asarray(cam.eye)
     d = cam.ray_directions(width, height)

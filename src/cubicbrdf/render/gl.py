@@ -35,6 +35,7 @@ import numpy as np
 
 from ..glsl import library_source, shader_lobe, shader_uniforms
 from .context import describe_context, supported_samples
+from .limits import check_render_exponents
 from .resources import GLResources, shader_file
 from .meshes import Mesh, sphere_proxy_mesh
 from .scene import MAX_LIGHTS, Material, Scene, Sphere, check_size
@@ -206,6 +207,7 @@ class Renderer:
         if not isinstance(scene, Scene):
             raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
         width, height = check_size(width, height, samples=self.samples, backend="gl")
+        check_render_exponents(scene)
         ctx = self.ctx
         # compile before touching framebuffers, so a shader error leaves nothing half done
         draws = []
