@@ -15,7 +15,10 @@ format             output
 =================  ==========================================================
 
 With ``shader=True`` (glsl, glsl-es, hlsl) the output is a complete fragment
-shader using the library: an example and a test vehicle.
+shader using the library and the illumination model: an example and a test
+vehicle. The illumination model has one source, ``illumination.glsl``
+(:func:`illumination_source`), shared with the renderer's scene shader; the
+HLSL example includes its translation, only ``main`` is a template per dialect.
 """
 
 from __future__ import annotations
@@ -28,12 +31,15 @@ import numpy as np
 from .._checks import check_choice, normalise_name
 from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
 from ..lobes import get_model
-from . import SHADER_LOBES, library_source, shader_lobe, struct_piece
+from . import SHADER_LOBES, glsl_source, library_source, shader_lobe, struct_piece
 from .translate import to_dialect
 
-__all__ = ["EXPORT_FORMATS", "TABLE_N_MAX", "export_source", "table_source"]
+__all__ = ["EXPORT_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
+           "table_source"]
 
 EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "json", "brdf-explorer")
+ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
+"""Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
 TABLE_N_MAX = 256
 _TABLE_FIELDS = {SHADER_LOBES[k].struct: SHADER_LOBES[k].fields for k in ("cubic", "tail", "combined")}
 """The tabulated structs and their fields (the stable pieces' own)."""
@@ -112,16 +118,58 @@ def _c_header(body: str, keys: list[str]) -> str:
     )
 
 
+def illumination_source(dialect: str = "glsl") -> str:
+    r"""The illumination model's shader functions in ``dialect``, translated from ``illumination.glsl``.
+
+    .. math::
+
+        I = I_a k_a C_d + \sum_l I_l \left( k_d C_d \max(N \cdot L, 0) + k_s C_s f(x) \right)
+
+    as :func:`cubicbrdf.shading.shade` (f counts only where N.L > 0 and
+    N.V > 0): ``CubicbrdfShading cubicbrdf_shading(Ia, ka, kd, ks, Cd, Cs,
+    phong)`` premultiplies the material once per fragment (``m.ambient`` is
+    the light-independent term), ``float cubicbrdf_specular_cosine(N, L, V,
+    m)`` gives x (N.H, or R.V when ``phong`` is 1) and ``vec3
+    cubicbrdf_illumination(N, L, V, I_l, m, f)`` one light's term for the
+    lobe value f = f(x), which the caller computes with any lobe function.
+    The one source of the model for the renderer's scene shader and the
+    exported example shaders.
+
+    Parameters
+    ----------
+    dialect : {"glsl", "glsl-es", "hlsl"}
+        A :data:`ILLUMINATION_DIALECTS` entry; ``"c"`` is a ValueError (the
+        model is vector code).
+
+    References
+    ----------
+    Romanyuk et al. (2023), the illumination model their lobe plugs into.
+
+    Examples
+    --------
+    >>> "vec3 cubicbrdf_illumination(vec3 N" in illumination_source("glsl")
+    True
+    >>> "float3 cubicbrdf_illumination(float3 N" in illumination_source("hlsl")
+    True
+    """
+    if dialect == "c":
+        raise ValueError("the illumination model is vector code; it has no C translation (dialects: "
+                         + ", ".join(repr(d) for d in ILLUMINATION_DIALECTS) + ")")
+    dialect = check_choice(dialect, ILLUMINATION_DIALECTS, what="dialect")
+    return to_dialect(glsl_source("illumination"), dialect)
+
+
 def _fragment_shader(model: str, dialect: str, table: bool, cosine: str) -> str:
     lobe = shader_lobe(model)
     library = _library([lobe.key], dialect, table)
-    cosine_expr = "dot(N, normalize(L + V))" if cosine == "blinn" else "dot(reflect(-L, N), V)"
     template = resources.files(__package__).joinpath(
         "templates", "fragment.hlsl.tmpl" if dialect == "hlsl" else "fragment.glsl.tmpl"
     ).read_text()
     text = Template(template).substitute(
-        label=get_model(model).label, method=get_model(model).name, cosine=cosine, cosine_expr=cosine_expr,
-        library=library, struct=lobe.struct, function=lobe.function,
+        label=get_model(model).label, method=get_model(model).name, cosine=cosine,
+        phong="0.0 /* blinn: x = N.H */" if cosine == "blinn" else "1.0 /* phong: x = R.V */",
+        library=library, illumination=illumination_source(dialect),
+        struct=lobe.struct, function=lobe.function, load=lobe.load,
     )
     if dialect == "glsl":
         return "#version 330 core\n" + text

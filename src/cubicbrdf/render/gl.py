@@ -65,11 +65,13 @@ class RenderResult:
 @cache
 def _fragment_source(lobe_key: str, sphere: bool) -> str:
     from ..glsl import SHADER_LOBES
+    from ..glsl.export import illumination_source
 
     lobe = SHADER_LOBES[lobe_key]
     return Template(shader_file("scene.frag")).substitute(
         defines="#define CUBICBRDF_SPHERE 1" if sphere else "",
         library=library_source([lobe_key]),
+        illumination=illumination_source("glsl"),
         max_lights=MAX_LIGHTS,
         struct=lobe.struct,
         function=lobe.function,

@@ -1,13 +1,15 @@
 #version 330 core
-// cubicbrdf scene renderer: the paper's illumination model, per pixel,
-//   I = I_a k_a C_d + sum_l I_l (k_d C_d max(N.L, 0) + k_s C_s f(x)),
-// x = N.H (Blinn) or R.V (Phong), f the lobe from cubicbrdf's GLSL library
-// (pasted below: one source of truth); f = 0 where N.L <= 0 or N.V <= 0.
-// Output: linear RGB, alpha = 1 (coverage after the MSAA resolve).
-// The template fields (defines, lobe library, struct, function) are filled in
-// by render/gl.py with string.Template.
+// cubicbrdf scene renderer: the paper's illumination model, per pixel, over
+// up to MAX_LIGHTS lights. The model (cubicbrdf_shading,
+// cubicbrdf_specular_cosine, cubicbrdf_illumination) comes from the package's
+// glsl/illumination.glsl and the lobe f from its GLSL library: both pasted
+// below, one source of truth each. Output: linear RGB, alpha = 1 (coverage
+// after the MSAA resolve).
+// The template fields (defines, lobe library, illumination model, struct,
+// functions) are filled in by render/gl.py with string.Template.
 $defines
 $library
+$illumination
 
 #define MAX_LIGHTS $max_lights
 
@@ -53,24 +55,15 @@ void main() {
     N = gl_FrontFacing ? N : -N;   // seen from inside: shade the inner side
 #endif
     vec3 V = normalize(u_eye - P);
-    float NV = dot(N, V);
     // per-fragment copies: llvmpipe re-fetches uniforms inside the light loop otherwise
     $struct lobe = $load(u_lobe);
-    vec3 kd_cd = u_k_d * u_diffuse;
-    vec3 ks_cs = u_k_s * u_specular;
-    float phong = u_phong;
-    vec3 colour = u_ambient * u_k_a * u_diffuse;
+    CubicbrdfShading m = cubicbrdf_shading(u_ambient, u_k_a, u_k_d, u_k_s, u_diffuse, u_specular, u_phong);
+    vec3 colour = m.ambient;
     for (int i = 0; i < u_light_count; ++i) {
         vec4 lv = u_light_vec[i];
         vec3 L = normalize(lv.w > 0.5 ? lv.xyz - P : lv.xyz);
-        float NL = dot(N, L);
-        vec3 s = L + V;
-        float len = length(s);
-        vec3 H = len > 0.0 ? s / len : vec3(0.0);   // L = -V: no half vector, no highlight
-        vec3 R = 2.0 * NL * N - L;
-        float x = mix(dot(N, H), dot(R, V), phong);
-        float f = (NL > 0.0 && NV > 0.0) ? $function(x, lobe) : 0.0;
-        colour += u_light_rgb[i].rgb * (kd_cd * max(NL, 0.0) + ks_cs * f);
+        float x = cubicbrdf_specular_cosine(N, L, V, m);
+        colour += cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, $function(x, lobe));
     }
     frag_colour = vec4(colour, 1.0);
 }
