@@ -4,18 +4,26 @@ from __future__ import annotations
 
 import re
 import subprocess
+from importlib import resources
 
 import numpy as np
 import pytest
 
 from _support import require
-from cubicbrdf import lobe, split_point
+from cubicbrdf import lobe, shade, split_point
 from cubicbrdf.cli import main
-from cubicbrdf.glsl import SHADER_LOBES, library_source, operation_counts, shader_lobe, shader_uniforms
+from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_lobe, shader_uniforms
 from cubicbrdf.glsl.brdf_explorer import BRDF_EXPLORER_MODELS, RESERVED_NAMES, brdf_file, parse_brdf
 from cubicbrdf.glsl.device import GLLobeEvaluator
-from cubicbrdf.glsl.export import EXPORT_FORMATS, export_source, table_source
+from cubicbrdf.glsl.export import (
+    EXPORT_FORMATS,
+    ILLUMINATION_DIALECTS,
+    export_source,
+    illumination_source,
+    table_source,
+)
 from cubicbrdf.glsl.translate import _C_NAMES, to_dialect
+from cubicbrdf.render.gl import _fragment_source
 
 N_VALUES = (1, 2, 5, 25, 100, 256, 1000)
 SIGNATURE = re.compile(r"^(?:static inline )?(\w+) (cubicbrdf_\w+)\(([^)]*)\)\s*\{", re.M)
@@ -118,6 +126,95 @@ def test_hlsl_and_c_are_translations_of_the_glsl():
     assert back == glsl
 
 
+# ------------------------------------------------------------ the illumination model: one GLSL source
+SHADER_SUFFIXES = (".glsl", ".tmpl", ".frag", ".vert", ".hlsl", ".hlsli")
+# The illumination model's distinctive expressions, as any of its former copies wrote them:
+# the diffuse cosine max(N.L, 0) and the ambient product Ia ka.
+ILLUMINATION_PATTERNS = (
+    re.compile(r"\bmax\(\s*(?:dot\(\s*N\s*,\s*L\s*\)|(?i:n_?(?:dot_?|d)?l))\s*,\s*0(?:\.0*)?f?\s*\)"),
+    re.compile(r"(?i)\b(?:u_)?(?:ambient|i_?a)\s*\*\s*(?:u_)?k_?a\b"),
+)
+
+
+def _shader_code(text: str) -> str:
+    """Shader text without its comments (the model's formula may be quoted in a comment)."""
+    return re.sub(r"//[^\n]*", "", re.sub(r"/\*.*?\*/", "", text, flags=re.S))
+
+
+def _package_shader_files() -> dict[str, str]:
+    """Every GLSL/HLSL source of the package: relative path -> text."""
+    found, stack = {}, [(resources.files("cubicbrdf"), "")]
+    while stack:
+        folder, prefix = stack.pop()
+        for entry in folder.iterdir():
+            if entry.is_dir():
+                stack.append((entry, f"{prefix}{entry.name}/"))
+            elif entry.name.endswith(SHADER_SUFFIXES):
+                found[prefix + entry.name] = entry.read_text()
+    return found
+
+
+def test_illumination_patterns_catch_the_former_copies():
+    # the harness itself must be able to fail: each way the model was written before
+    for code in ("u_light * (u_kd * max(ndl, 0.0) * u_diffuse_color + u_ks * spec * u_specular_color)",
+                 "colour += u_light_rgb[i].rgb * (kd_cd * max(NL, 0.0) + ks_cs * f);",
+                 "float d = max(dot(N, L), 0.0);", "float d = max(n_dot_l, 0);"):
+        assert ILLUMINATION_PATTERNS[0].search(code), code
+    for code in ("vec3 c = u_ambient * u_ka * u_diffuse_color", "m.ambient = ambient * k_a * diffuse_color;"):
+        assert ILLUMINATION_PATTERNS[1].search(code), code
+    assert not ILLUMINATION_PATTERNS[0].search("float t = -b - sqrt(max(b * b - c, 0.0)); max(dot(N, H), 0.0)")
+    assert not ILLUMINATION_PATTERNS[0].search(_shader_code("// I = Ia ka + Il kd max(N.L, 0) ... max(NL, 0.0)"))
+
+
+def test_illumination_formula_has_one_source():
+    files = _package_shader_files()
+    assert {"glsl/illumination.glsl", "render/shaders/scene.frag", "glsl/templates/fragment.hlsl.tmpl"} <= set(files)
+    for pattern in ILLUMINATION_PATTERNS:
+        holders = {path: len(pattern.findall(_shader_code(text))) for path, text in files.items()}
+        holders = {path: count for path, count in holders.items() if count}
+        assert holders == {"glsl/illumination.glsl": 1}, (pattern.pattern, holders)
+
+
+def test_every_shader_that_shades_includes_the_one_illumination_source():
+    glsl = glsl_source("illumination")
+    assert illumination_source() == glsl
+    for key in ("combined", "exact", "cubic:monomial"):
+        for sphere in (False, True):
+            src = _fragment_source(key, sphere)
+            assert glsl in src and "$" not in src
+            assert f"cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, {SHADER_LOBES[key].function}(x, lobe))" in src
+            assert f"{SHADER_LOBES[key].load}(u_lobe)" in src  # coefficients loaded once, before the light loop
+    for dialect in ILLUMINATION_DIALECTS:
+        for cosine in ("blinn", "phong"):
+            src = export_source("combined", dialect, shader=True, cosine=cosine)
+            assert src.count(illumination_source(dialect)) == 1 and "$" not in src
+            assert src.count("struct CubicbrdfShading {") == 1
+            assert "cubicbrdf_illumination(N, L, V, u_light, m, cubicbrdf_combined(x, lobe))" in src
+            assert "lobe = cubicbrdf_load_combined(u_lobe);" in src
+            assert ("0.0 /* blinn" if cosine == "blinn" else "1.0 /* phong") in src
+    # the libraries (no shading) stay lobe-only, and C, which has no vectors, gets no model
+    assert "CubicbrdfShading" not in export_source("all", "glsl") + export_source("all", "c")
+    with pytest.raises(ValueError, match="no C translation"):
+        illumination_source("c")
+
+
+def test_exported_hlsl_illumination_is_the_translation_of_the_glsl():
+    glsl = glsl_source("illumination")
+    hlsl = to_dialect(glsl, "hlsl")
+    assert illumination_source("hlsl") == hlsl
+    code = _shader_code(hlsl)
+    assert "float3 cubicbrdf_illumination(float3 N, float3 L, float3 V, float3 radiance" in code
+    assert "lerp(" in code and not re.search(r"\b(?:vec[234]|mix)\b", code)
+    for model in ("combined", "exact"):
+        src = export_source(model, "hlsl", shader=True)
+        assert hlsl in src
+        # the template is only the entry point: the model's functions come from the translation alone
+        template = src.replace(hlsl, "")
+        assert not re.search(r"\b(?:float3|float|CubicbrdfShading) cubicbrdf_(?:shading|specular_cosine|illumination)\(",
+                             template)
+    assert illumination_source("glsl-es") == glsl
+
+
 # ------------------------------------------------------------ numeric equivalence on the GL device
 @pytest.fixture(scope="module")
 def evaluator(gl_context):
@@ -195,6 +292,46 @@ def test_table_lookup_on_the_device(evaluator):
         inputs = np.stack([x, np.full_like(x, n)], axis=-1)
         got = evaluator.run(prog, inputs, 1, {})[..., 0].astype(np.float64)
         assert np.max(np.abs(got - lobe(x.astype(np.float64), n))) <= 1e-6
+
+
+def _example_on_the_device(shader: str) -> str:
+    """The exported example shader with its inputs from a texel: (L.xyz, V.x), V = (V.x, u_view_yz), N = u_n."""
+    inputs = "in vec3 v_normal;\nin vec3 v_to_light;\nin vec3 v_to_viewer;\n"
+    assert shader.count(inputs) == 1 and shader.count("void main() {") == 1
+    shader = shader.replace(inputs, "vec3 v_normal;\nvec3 v_to_light;\nvec3 v_to_viewer;\n")
+    return shader.replace("void main() {", "void example_main() {") + (
+        "uniform sampler2D u_x;\nuniform vec3 u_n;\nuniform vec2 u_view_yz;\nvoid main() {\n"
+        "    vec4 p = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0);\n"
+        "    v_normal = u_n;\n    v_to_light = p.xyz;\n    v_to_viewer = vec3(p.w, u_view_yz);\n"
+        "    example_main();\n}\n"
+    )
+
+
+@pytest.mark.parametrize("model, cosine", [("combined", "blinn"), ("combined", "phong"), ("exact", "blinn"),
+                                           ("exact", "phong"), ("sg", "blinn")])
+def test_example_shader_matches_numpy_shading_on_the_device(evaluator, rng, model, cosine):
+    prog = evaluator.program(_example_on_the_device(export_source(model, "glsl", shader=True, cosine=cosine)))
+    material = {"k_a": 0.15, "k_d": 0.55, "k_s": 0.7, "ambient": (0.2, 0.3, 0.4), "light": (1.5, 1.0, 0.5),
+                "diffuse_color": (0.9, 0.4, 0.2), "specular_color": (1.0, 0.9, 0.8)}
+    to_light = rng.normal(size=(4000, 3)).astype(np.float32)
+    view_x = rng.uniform(-1.5, 1.5, size=4000).astype(np.float32)
+    worst = 0.0
+    for normal, view_yz in (((0.0, 0.0, 1.0), (0.2, 1.0)), ((0.0, 0.0, 1.0), (0.1, -0.6)),
+                            ((0.3, -0.2, 1.0), (0.2, 1.0))):
+        to_viewer = np.stack([view_x, *np.broadcast_to(np.float32(view_yz)[:, None], (2, view_x.size))], axis=-1)
+        for n in (5.0, 25.0, 256.0):
+            uniforms = {f"u_lobe.{k}": v for k, v in shader_uniforms(model, n).items()}
+            uniforms |= {"u_ka": material["k_a"], "u_kd": material["k_d"], "u_ks": material["k_s"],
+                         "u_ambient": material["ambient"], "u_light": material["light"],
+                         "u_diffuse_color": material["diffuse_color"], "u_specular_color": material["specular_color"],
+                         "u_n": normal, "u_view_yz": view_yz}
+            got = evaluator.run(prog, np.concatenate([to_light, view_x[:, None]], axis=-1), 4, uniforms)
+            ref = shade(np.float32(normal), to_light, to_viewer, n, model, cosine=cosine, **material)
+            err = float(np.max(np.abs(got[:, :3] - ref)))
+            assert err <= 2e-4, (model, cosine, normal, view_yz, n, err)
+            assert np.all(got[:, 3] == 1.0)
+            worst = max(worst, err)
+    assert worst > 0  # float32 on the device, float64 on the host: the harness compares something
 
 
 # ------------------------------------------------------------ BRDF Explorer
