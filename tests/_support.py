@@ -1,4 +1,4 @@
-"""Test support: the skip-or-fail rule for missing system parts."""
+"""Test support: the skip-or-fail rule for missing system parts; the registry's models and forms."""
 
 from __future__ import annotations
 
@@ -12,3 +12,65 @@ def require(what: str, reason: str):
     if os.environ.get("CI"):
         pytest.fail(f"{what} is required in CI: {reason}")
     pytest.skip(f"{what} unavailable: {reason}")
+
+
+# ---------------------------------------------------------------- the registry's models and forms
+# Tests derive their model lists from the registry (cubicbrdf.LOBE_METHODS), never from
+# hand-kept lists of names: a new model gets every registry-wide test automatically.
+
+def model_forms(model) -> tuple[str, ...]:
+    """The forms of ``model`` (``("stable", "monomial")`` for the paper's pieces), ``()`` if it has none."""
+    forms = getattr(model, "forms", None)  # the model unit (lobes/model.py) declares them itself
+    if forms is None:
+        from cubicbrdf.lobes._forms import FORMS
+
+        forms = FORMS if "form" in model.options else ()
+    return tuple(forms)
+
+
+def model_variants(where=None) -> list[tuple[str, dict]]:
+    """Every ``(method, options)`` variant of every registered model, in registry order.
+
+    A model with forms gives one variant per form (``("combined", {"form": "monomial"})``),
+    any other model one variant with its default options (``("power_k", {})``).
+    ``where(model) -> bool`` keeps a subset chosen by the model's attributes.
+    """
+    from cubicbrdf import LOBE_METHODS
+
+    out = []
+    for name, model in LOBE_METHODS.items():
+        if where is not None and not where(model):
+            continue
+        forms = model_forms(model)
+        out.extend([(name, {"form": form}) for form in forms] if forms else [(name, {})])
+    return out
+
+
+def variant_id(method: str, options: dict) -> str:
+    """Test id of a variant: ``combined-monomial``, ``exact``."""
+    return "-".join([method, *map(str, options.values())])
+
+
+def variant_params(where=None) -> list:
+    """:func:`model_variants` as ``pytest.param(method, options)`` with readable ids."""
+    return [pytest.param(m, o, id=variant_id(m, o)) for m, o in model_variants(where)]
+
+
+def model_names(where=None) -> list[str]:
+    """Names of the registered models (``where(model)`` keeps a subset), in registry order."""
+    from cubicbrdf import LOBE_METHODS
+
+    return [name for name, model in LOBE_METHODS.items() if where is None or where(model)]
+
+
+def split_variant(key: str) -> tuple[str, dict]:
+    """``"combined:monomial"`` (or the older ``"combined_monomial"``) -> ``("combined", {"form": "monomial"})``."""
+    from cubicbrdf import LOBE_METHODS
+
+    if key in LOBE_METHODS:
+        return key, {}
+    for sep in (":", "_"):
+        name, _, form = key.rpartition(sep)
+        if name in LOBE_METHODS and form in model_forms(LOBE_METHODS[name]):
+            return name, {"form": form}
+    raise ValueError(f"{key!r} names no registered model or form")

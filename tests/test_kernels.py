@@ -7,9 +7,10 @@ Compilation is cached on disk, so only the first run on a machine pays it.
 from __future__ import annotations
 
 import os
-import warnings
+import shutil
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -17,17 +18,13 @@ import pytest
 import cubicbrdf
 from cubicbrdf import LOBE_METHODS, kernels, lobe, lobe_derivative, split_point
 
+from _support import model_forms, model_names, variant_params
 import numba  # noqa: F401  (a hard dependency: a broken numba must fail, not skip)
 from cubicbrdf.kernels import _common  # noqa: E402  (needs numba)
 
-# Every model and form once (presets of power_k share its kernel: one of them is enough).
-CASES = [
-    ("exact", {}), ("schlick", {}), ("power_k", {}), ("power_k8", {}), ("sg", {}),
-    ("cubic", {"form": "stable"}), ("cubic", {"form": "monomial"}),
-    ("tail", {"form": "stable"}), ("tail", {"form": "monomial"}),
-    ("combined", {"form": "stable"}), ("combined", {"form": "monomial"}),
-]
-IDS = [f"{m}-{o['form']}" if o else m for m, o in CASES]
+# Every form of every registered model (presets such as power_k8 included): a new
+# model gets the whole matrix below without editing this file.
+CASES = variant_params()
 DTYPES = [np.float32, np.float64]
 
 # Largest |numba - numpy| allowed in float32. The rational lobes do the same
@@ -35,12 +32,13 @@ DTYPES = [np.float32, np.float64]
 # asserted); exact and sg differ by an ulp of pow/exp. power-k amplifies one
 # ulp of numpy's SIMD arcsin/cos by the scale sqrt(n/k) and by k: ~5e-7, the
 # model's own float32 conditioning (numpy's float32 vs float64: < 1e-6 too).
-F32_TOL = {"power_k": 1e-6, "power_k8": 1e-6}
+# Keyed by kernel module, so every preset of power-k (and any model sharing its kernel) gets it.
+F32_TOL = {"power_k": 1e-6}
 F32_STABLE_TOL = 2e-7
 
 
 def _f32_tol(method):
-    return F32_TOL.get(method, F32_STABLE_TOL)
+    return F32_TOL.get(LOBE_METHODS[method].kernel, F32_STABLE_TOL)
 
 
 def _assert_close(got, want, method, dtype):
@@ -71,7 +69,7 @@ GRID_N = np.unique(np.concatenate([np.arange(1, 33), np.geomspace(1, 10_000, 40)
 
 # ---------------------------------------------------------------- agreement with numpy
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("method, options", CASES)
 def test_agrees_with_numpy_over_grids_and_n_up_to_10000(method, options, dtype):
     # Each column is the grid of its own n: x (G, K) against n (K,) runs the
     # broadcast (array-n) kernel over every n at once.
@@ -81,7 +79,7 @@ def test_agrees_with_numpy_over_grids_and_n_up_to_10000(method, options, dtype):
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("method, options", CASES)
 @pytest.mark.parametrize("n", [1.0, 2.5, 25.0, 1000.0, 10_000.0])
 def test_scalar_n_fast_path_agrees_with_numpy(method, options, dtype, n):
     x = _grid(n, dtype)
@@ -90,7 +88,7 @@ def test_scalar_n_fast_path_agrees_with_numpy(method, options, dtype, n):
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("method, options", CASES)
 def test_parallel_loop_agrees_with_serial_loop(method, options, dtype, rng):
     # 2^21 values take the threaded loop of every kernel, slices of 2^13 the serial one.
     assert _common.PARALLEL_MIN_SIZE <= 1 << 21
@@ -103,12 +101,12 @@ def test_parallel_loop_agrees_with_serial_loop(method, options, dtype, rng):
     _assert_close(big, lobe(x, 25.0, method, backend="numpy", **options), method, dtype)
 
 
-@pytest.mark.parametrize("method", ["cubic", "tail", "combined"])
+@pytest.mark.parametrize("method", model_names())  # each model in its default (stable) form
 def test_stable_forms_in_float32_stay_within_1e6_of_float64(method):
     for n in (1.0, 25.0, 256.0, 10_000.0):
         x32 = _grid(n, np.float32)
         x64 = x32.astype(np.float64)
-        if method == "cubic":
+        if method == "cubic":  # the paper's cubic is a lobe only on its epicentre x^n >= 1/2
             keep = x64**n >= 0.5
             x32, x64 = x32[keep], x64[keep]
         err = np.abs(lobe(x32, n, method, backend="numba").astype(np.float64)
@@ -116,7 +114,7 @@ def test_stable_forms_in_float32_stay_within_1e6_of_float64(method):
         assert err.max() <= 1e-6, (method, n, float(err.max()))
 
 
-@pytest.mark.parametrize("method", [m for m in sorted(LOBE_METHODS) if LOBE_METHODS[m].exact_at_one])
+@pytest.mark.parametrize("method", model_names(lambda model: model.exact_at_one))
 @pytest.mark.parametrize("dtype", DTYPES)
 def test_n_one_gives_exactly_x(method, dtype):
     x = np.linspace(0.5 if method == "cubic" else 0, 1, 4097).astype(dtype)
@@ -124,7 +122,7 @@ def test_n_one_gives_exactly_x(method, dtype):
 
 
 # ---------------------------------------------------------------- shapes, dtypes, clamping
-@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("method, options", CASES)
 def test_shapes_and_scalars_match_numpy(method, options):
     def both(x, n):
         got = lobe(x, n, method, backend="numba", **options)
@@ -156,7 +154,7 @@ def test_read_only_input():
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("method, options", CASES, ids=IDS)
+@pytest.mark.parametrize("method, options", CASES)
 def test_x_is_clamped_and_nan_propagates(method, options, dtype):
     x = np.array([-0.5, 1.5, np.nan, -np.inf, np.inf, -0.0, 0.0, 1.0], dtype)
     got = lobe(x, 25.0, method, backend="numba", **options)
@@ -254,20 +252,21 @@ def test_a_model_without_kernel_runs_on_numpy_under_auto():
 
     from cubicbrdf import lobes
 
-    model = replace(LOBE_METHODS["exact"], kernel=None)
+    model = replace(LOBE_METHODS["exact"], kernel=None, kernel_reason="for this test")
     x = np.zeros(kernels.AUTO_MIN_SIZE)
     assert lobes._kernel_for(model, "auto", x, np.asarray(25.0)) is None
-    with pytest.raises(ValueError, match="method 'exact' has no compiled kernel; use backend='numpy'"):
+    with pytest.raises(ValueError, match=r"method 'exact' has no compiled kernel \(for this test\); use backend='numpy'"):
         lobes._kernel_for(model, "numba", x, np.asarray(25.0))
 
 
-def test_models_name_their_kernel_modules():
-    for name in ("exact", "schlick", "power_k", "power_k2", "power_k4", "power_k8", "sg", "cubic",
-                 "tail", "combined"):
-        assert LOBE_METHODS[name].kernel is not None, name
-    for name, model in LOBE_METHODS.items():
-        if model.kernel is not None:
-            assert callable(kernels.load(model.kernel)._value), name
+@pytest.mark.parametrize("method", model_names())
+def test_models_name_their_kernel_modules(method):
+    # Every model has a compiled kernel, or says why not (kernel_reason, the model unit's field).
+    model = LOBE_METHODS[method]
+    if model.kernel is None:
+        assert getattr(model, "kernel_reason", None), f"{method} has no kernel and says not why"
+        return
+    assert callable(kernels.load(model.kernel)._value), method
 
 
 def test_threads_sets_and_restores_the_thread_count():
@@ -347,26 +346,41 @@ def _run_with_cache(cache_dir):
     return [line for line in run.stdout.splitlines() if line]
 
 
-def test_a_corrupt_disk_cache_recompiles_with_one_warning(tmp_path):
+@pytest.fixture(scope="module")
+def filled_cache(tmp_path_factory):
+    """A disk cache filled once by a fresh process (which compiles and warns nothing)."""
+    cache = tmp_path_factory.mktemp("numba-cache")
+    assert _run_with_cache(cache) == []  # compiles and fills the cache
+    return cache
+
+
+@pytest.fixture
+def cache_copy(filled_cache, tmp_path):
+    """A private copy of the filled cache, for a test to corrupt."""
+    shutil.copytree(filled_cache, tmp_path, dirs_exist_ok=True)
+    return tmp_path
+
+
+@pytest.mark.slow
+def test_a_corrupt_disk_cache_recompiles_with_one_warning(cache_copy):
     # Issue 8: truncated .nbc files made every large lobe() call raise EOFError/UnpicklingError.
-    assert _run_with_cache(tmp_path) == []  # compiles and fills the cache
-    files = sorted(tmp_path.rglob("*.nbc"))
+    files = sorted(cache_copy.rglob("*.nbc"))
     assert len(files) >= 2
     for path in files:
         path.write_bytes(path.read_bytes()[:10])
-    lines = _run_with_cache(tmp_path)
+    lines = _run_with_cache(cache_copy)
     assert len(lines) == 1, lines
     assert lines[0].startswith("KernelCacheWarning |") and "cache" in lines[0], lines
-    assert _run_with_cache(tmp_path) == []  # the cache was healed: no warning next time
+    assert _run_with_cache(cache_copy) == []  # the cache was healed: no warning next time
 
 
-def test_a_corrupt_cache_index_recompiles_with_one_warning(tmp_path):
-    assert _run_with_cache(tmp_path) == []
-    for path in sorted(tmp_path.rglob("*.nbi")):
+@pytest.mark.slow
+def test_a_corrupt_cache_index_recompiles_with_one_warning(cache_copy):
+    for path in sorted(cache_copy.rglob("*.nbi")):
         path.write_bytes(path.read_bytes()[:7])
-    lines = _run_with_cache(tmp_path)
+    lines = _run_with_cache(cache_copy)
     assert len(lines) == 1 and lines[0].startswith("KernelCacheWarning |"), lines
-    assert _run_with_cache(tmp_path) == []
+    assert _run_with_cache(cache_copy) == []
 
 
 MONOMIAL_OVERFLOW = [(np.float32, n) for n in (1e19, 1e20, 1e39, 1e300)] + [
@@ -374,7 +388,7 @@ MONOMIAL_OVERFLOW = [(np.float32, n) for n in (1e19, 1e20, 1e39, 1e300)] + [
 ]
 
 
-@pytest.mark.parametrize("method", ["cubic", "tail", "combined"])
+@pytest.mark.parametrize("method", model_names(lambda model: "monomial" in model_forms(model)))
 @pytest.mark.parametrize("dtype, n", MONOMIAL_OVERFLOW)
 def test_monomial_forms_overflow_identically_on_both_backends(method, dtype, n):
     # Issue 12: numpy gave [0, nan], numba [0, 3.4e38] for combined/monomial at n = 1e20 in float32.
