@@ -11,21 +11,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from _reference import mp_reference
+from _support import model_forms, model_names, variant_params
 import cubicbrdf
 from cubicbrdf import LOBE_METHODS, lobe, lobe_derivative, split_point
-from cubicbrdf.lobes import (
-    combined_lobe,
-    cubic_lobe,
-    exact_lobe,
-    power_k_lobe,
-    schlick_lobe,
-    sg_lobe,
-    tail_lobe,
-)
+from cubicbrdf.lobes import combined_lobe, cubic_lobe, power_k_lobe, tail_lobe
 
+# Every list of models below comes from the registry: a new model gets every test.
 ALL = sorted(LOBE_METHODS)
-STABLE_PIECES = ("cubic", "tail", "combined")
-FLOAT32_STABLE = (*STABLE_PIECES, "rational4")
+VARIANTS = variant_params()  # every form of every model (the paper's monomial forms too)
+# The per-model public functions (cubic_lobe, ...): every model but the presets (power_k8 = power_k, k=8).
+MODEL_FUNCTIONS = model_names(lambda model: not model.fixed)
 
 
 # ---------------------------------------------------------------- reference values
@@ -60,14 +55,13 @@ def test_power_k_option_and_presets_agree():
     assert np.array_equal(power_k_lobe(x, 25, k=2.5), lobe(x, 25, "power_k", k=2.5))
 
 
-@pytest.mark.parametrize(
-    "fn, method",
-    [(exact_lobe, "exact"), (schlick_lobe, "schlick"), (sg_lobe, "sg"), (cubic_lobe, "cubic"),
-     (tail_lobe, "tail"), (combined_lobe, "combined"), (power_k_lobe, "power_k")],
-)
-def test_per_model_functions_equal_dispatcher(fn, method):
+@pytest.mark.parametrize("method", MODEL_FUNCTIONS)
+def test_per_model_functions_equal_dispatcher(method):
+    fn = getattr(cubicbrdf.lobes, f"{method}_lobe")
+    dfn = getattr(cubicbrdf.lobes, f"{method}_lobe_derivative")
     x = np.linspace(0, 1, 57)
     assert np.array_equal(fn(x, 17.0), lobe(x, 17.0, method))
+    assert np.array_equal(dfn(x, 17.0), lobe_derivative(x, 17.0, method))
 
 
 # ---------------------------------------------------------------- the paper's conditions
@@ -111,15 +105,19 @@ def test_cubic_at_n_one_is_x_everywhere_in_float64():
     assert np.array_equal(cubic_lobe(x, 1), x)
 
 
-def test_models_that_cannot_be_x_at_n_one_say_so():
+@pytest.mark.parametrize("method", model_names(lambda model: not model.exact_at_one))
+def test_models_that_cannot_be_x_at_n_one_say_so(method):
     x = np.linspace(0.1, 0.9, 9)
-    for method in ("sg", "power_k2", "power_k4", "power_k8"):
-        assert not LOBE_METHODS[method].exact_at_one
-        assert not np.allclose(lobe(x, 1, method), x)
+    assert not np.allclose(lobe(x, 1, method), x)
+
+
+def test_the_paper_comparison_models_are_not_x_at_n_one():
+    # the paper's point about its peers (sg and power-k are never x at n = 1): these names are the claim
+    assert {"sg", "power_k2", "power_k4", "power_k8"} <= set(model_names(lambda model: not model.exact_at_one))
 
 
 # ---------------------------------------------------------------- float32
-F32_N = np.unique(np.concatenate([np.arange(1, 257), np.geomspace(1, 10_000, 160), [10_000.0]]))
+F32_N = np.unique(np.concatenate([np.arange(1, 257), np.geomspace(1, 10_000, 160), [1000.0, 10_000.0]]))
 
 
 def _float32_grid(n):
@@ -138,13 +136,14 @@ def _float32_error(method, n, form):
     if method == "cubic":
         keep = x64**n >= 0.5
         x32, x64 = x32[keep], x64[keep]
-    got = lobe(x32, n, method, **({"form": form} if method in STABLE_PIECES else {}))
+    options = {"form": form} if model_forms(LOBE_METHODS[method]) else {}
+    got = lobe(x32, n, method, **options)
     assert got.dtype == np.float32
-    ref = lobe(x64, n, method, **({"form": form} if method in STABLE_PIECES else {}))
+    ref = lobe(x64, n, method, **options)
     return float(np.max(np.abs(got.astype(np.float64) - ref)))
 
 
-@pytest.mark.parametrize("method", FLOAT32_STABLE)
+@pytest.mark.parametrize("method", ALL)  # each model in its stable (default) form
 def test_stable_forms_float32_within_1e6_for_n_up_to_10000(method):
     worst = max(_float32_error(method, n, "stable") for n in F32_N)
     assert worst <= 1e-6, worst
@@ -165,56 +164,50 @@ def test_monomial_form_fails_in_float32(n, at_least):
     assert _float32_error("combined", n, "monomial") > 50 * _float32_error("combined", n, "stable")
 
 
-@pytest.mark.parametrize("method", ["schlick", "sg", "exact", "power_k4"])
-def test_peers_are_float32_stable_too(method):
-    worst = 0.0
-    for n in (1, 5, 25, 256, 1000, 10_000):
-        x32 = _float32_grid(n)
-        got = lobe(x32, n, method).astype(np.float64)
-        worst = max(worst, float(np.max(np.abs(got - lobe(x32.astype(np.float64), n, method)))))
-    assert worst <= 1e-6, worst
+# The peers (schlick, sg, exact, power-k) are held to the same 1e-6 in float32 by
+# test_stable_forms_float32_within_1e6_for_n_up_to_10000, which walks every model.
 
 
 # ---------------------------------------------------------------- dtype and shape
-@pytest.mark.parametrize("method", ALL)
-def test_dtype_rules(method):
-    assert lobe(np.float32(0.9), 10, method).dtype == np.float32
-    assert lobe(np.array([0.9], np.float32), np.float64(10), method).dtype == np.float32
-    assert lobe(np.array([0.9], np.float16), 10, method).dtype == np.float16
-    assert lobe(np.array([0, 1]), 10, method).dtype == np.float64
-    assert lobe(0.9, 10, method).dtype == np.float64
+@pytest.mark.parametrize("method, options", VARIANTS)
+def test_dtype_rules(method, options):
+    assert lobe(np.float32(0.9), 10, method, **options).dtype == np.float32
+    assert lobe(np.array([0.9], np.float32), np.float64(10), method, **options).dtype == np.float32
+    assert lobe(np.array([0.9], np.float16), 10, method, **options).dtype == np.float16
+    assert lobe(np.array([0, 1]), 10, method, **options).dtype == np.float64
+    assert lobe(0.9, 10, method, **options).dtype == np.float64
 
 
-@pytest.mark.parametrize("method", ALL)
-def test_shapes_broadcast_and_scalars_stay_scalars(method):
+@pytest.mark.parametrize("method, options", VARIANTS)
+def test_shapes_broadcast_and_scalars_stay_scalars(method, options):
     x = np.linspace(0, 1, 6).reshape(2, 3, 1)
     n = np.array([1.0, 5.0, 25.0, 256.0])
-    out = lobe(x, n, method)
+    out = lobe(x, n, method, **options)
     assert out.shape == (2, 3, 4)
     for i in range(4):
-        assert np.array_equal(out[..., i], lobe(x[..., 0], n[i], method))
-    scalar = lobe(0.5, 3, method)
+        assert np.array_equal(out[..., i], lobe(x[..., 0], n[i], method, **options))
+    scalar = lobe(0.5, 3, method, **options)
     assert isinstance(scalar, np.floating) and np.ndim(scalar) == 0
-    assert lobe(np.empty((0, 3)), 5, method).shape == (0, 3)
-    assert isinstance(lobe_derivative(0.5, 3, method), np.floating)
+    assert lobe(np.empty((0, 3)), 5, method, **options).shape == (0, 3)
+    assert isinstance(lobe_derivative(0.5, 3, method, **options), np.floating)
 
 
-@pytest.mark.parametrize("method", ALL)
-def test_x_is_clamped_and_nan_propagates(method):
-    out = lobe(np.array([-0.5, 1.5, np.nan, -np.inf, np.inf]), 25, method)
-    assert out[0] == lobe(0.0, 25, method) and out[1] == lobe(1.0, 25, method)
+@pytest.mark.parametrize("method, options", VARIANTS)
+def test_x_is_clamped_and_nan_propagates(method, options):
+    out = lobe(np.array([-0.5, 1.5, np.nan, -np.inf, np.inf]), 25, method, **options)
+    assert out[0] == lobe(0.0, 25, method, **options) and out[1] == lobe(1.0, 25, method, **options)
     assert np.isnan(out[2])
-    assert out[3] == lobe(0.0, 25, method) and out[4] == lobe(1.0, 25, method)
+    assert out[3] == lobe(0.0, 25, method, **options) and out[4] == lobe(1.0, 25, method, **options)
 
 
 # ---------------------------------------------------------------- bad input
 @pytest.mark.parametrize("bad", [0, 0.999, -1, float("nan"), float("inf"), -float("inf")])
-@pytest.mark.parametrize("method", ALL)
-def test_bad_n_is_a_value_error_naming_n(method, bad):
+@pytest.mark.parametrize("method, options", VARIANTS)
+def test_bad_n_is_a_value_error_naming_n(method, options, bad):
     with pytest.raises(ValueError, match=r"^n must be a finite real number >= 1, got"):
-        lobe(0.5, bad, method)
+        lobe(0.5, bad, method, **options)
     with pytest.raises(ValueError, match=r"^n must be"):
-        lobe_derivative(0.5, np.array([2.0, bad]), method)
+        lobe_derivative(0.5, np.array([2.0, bad]), method, **options)
 
 
 @pytest.mark.parametrize("bad", ["5", None, object(), True, np.array(["a"]), 3 + 0j])
@@ -243,12 +236,21 @@ def test_method_names_are_normalised_once():
 
 @pytest.mark.parametrize(
     "method, options",
+    # named on purpose: another model's option (k, form) and a preset's fixed k are refused too
     [("exact", {"k": 2}), ("combined", {"k": 2}), ("power_k4", {"k": 2}), ("schlick", {"form": "stable"}),
      ("combined", {"fast": True})],
 )
 def test_unknown_options_are_type_errors(method, options):
     with pytest.raises(TypeError, match="unexpected keyword option"):
         lobe(0.5, 5, method, **options)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_every_model_refuses_an_unknown_option(method):
+    with pytest.raises(TypeError, match="unexpected keyword option"):
+        lobe(0.5, 5, method, fast=True)
+    with pytest.raises(TypeError, match="unexpected keyword option"):
+        lobe_derivative(0.5, 5, method, fast=True)
 
 
 @pytest.mark.parametrize("bad_k", [0, 0.5, float("nan"), -2])
@@ -419,27 +421,30 @@ def test_derivative_is_zero_outside_0_1_and_one_sided_at_the_ends(method):
         assert fn(1.5, n) == 0 and fn(-0.5, n) == 0
 
 
-@pytest.mark.parametrize("method", ["combined", "exact", "power_k", "rational4"])
+@pytest.mark.parametrize("method, options", VARIANTS)
 @pytest.mark.parametrize("func", [lobe, lobe_derivative])
-def test_masked_arrays_keep_their_mask(method, func):
+def test_masked_arrays_keep_their_mask(method, options, func):
     x = np.ma.masked_array([0.5, 0.9, np.nan, 1.0], mask=[True, False, True, False])
-    out = func(x, 25, method)
+    out = func(x, 25, method, **options)
     assert isinstance(out, np.ma.MaskedArray)
     assert out.mask.tolist() == [True, False, True, False]
-    assert np.array_equal(out.compressed(), func(np.array([0.9, 1.0]), 25, method))
+    assert np.array_equal(out.compressed(), func(np.array([0.9, 1.0]), 25, method, **options))
     # a masked n (its masked entries may hold anything, even invalid exponents)
     n = np.ma.masked_array([25.0, -1.0, np.nan], mask=[False, True, True])
-    out = func(np.float32(0.9), n, method)
+    out = func(np.float32(0.9), n, method, **options)
     assert isinstance(out, np.ma.MaskedArray) and out.dtype == np.float32
     assert out.mask.tolist() == [False, True, True]
-    assert out[0] == func(np.float32(0.9), 25.0, method)
+    assert out[0] == func(np.float32(0.9), 25.0, method, **options)
     large = np.ma.masked_array(np.linspace(0, 1, 1 << 17), mask=np.arange(1 << 17) % 3 == 0)
-    got = func(large, 25, method) if func is lobe_derivative else func(large, 25, method, backend="numba")
+    backend = {} if func is lobe_derivative else {"backend": "numba"}  # derivatives have no kernels
+    got = func(large, 25, method, **backend, **options)
     assert np.array_equal(got.mask, large.mask)
 
 
-def test_masked_arrays_of_the_model_functions_keep_their_mask():
+@pytest.mark.parametrize("method", MODEL_FUNCTIONS)
+@pytest.mark.parametrize("suffix", ["_lobe", "_lobe_derivative"])
+def test_masked_arrays_of_the_model_functions_keep_their_mask(method, suffix):
     x = np.ma.masked_array([0.5, 0.9], mask=[True, False])
-    for fn in (combined_lobe, cubic_lobe, exact_lobe, power_k_lobe, schlick_lobe, sg_lobe, tail_lobe):
-        out = fn(x, 25)
-        assert isinstance(out, np.ma.MaskedArray) and out.mask.tolist() == [True, False], fn
+    fn = getattr(cubicbrdf.lobes, method + suffix)
+    out = fn(x, 25)
+    assert isinstance(out, np.ma.MaskedArray) and out.mask.tolist() == [True, False], fn
