@@ -7,6 +7,7 @@ reports the measured figures.
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from cubicbrdf.bench import BenchConfig, frame_cosines, frame_scene, median_time
 from cubicbrdf.cli import main
 
 
+@pytest.mark.slow
 def test_bench_quick_smoke(tmp_path, capsys, gl_context):
     out = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--size", "4096", "--json", str(out)]) == 0
@@ -60,10 +62,29 @@ def test_frame_inputs_are_cosines_of_a_real_frame(gl_context):
     assert len(scene.lights) == 16 and {o.material.model for o in scene.objects} == {"combined"}
 
 
-def test_median_time_takes_the_median():
-    calls = []
-    assert median_time(lambda: calls.append(1), reps=5, warmup=2) >= 0
-    assert len(calls) == 7
+@pytest.mark.parametrize("durations", [[5.0, 1.0, 40.0, 2.0, 3.0], [4.0, 1.0, 30.0, 2.0]], ids=["odd", "even"])
+def test_median_time_takes_the_median(monkeypatch, durations):
+    # A fake clock: the k-th timed call takes durations[k] seconds, warm-up calls read no clock.
+    import cubicbrdf.bench as bench
+
+    calls, reads = [], []
+    now = [100.0]
+
+    def fn():
+        calls.append(1)
+        if len(calls) > 2:  # after the two warm-up calls, each call advances the clock
+            now[0] += durations[len(calls) - 3]
+
+    def perf_counter():
+        reads.append(now[0])
+        return now[0]
+
+    monkeypatch.setattr(bench, "time", SimpleNamespace(perf_counter=perf_counter))  # bench's clock only
+    got = median_time(fn, reps=len(durations), warmup=2)
+    assert len(calls) == len(durations) + 2
+    assert len(reads) == 2 * len(durations)  # the warm-up calls are not timed
+    assert got == pytest.approx(float(np.median(durations)), rel=1e-12)
+    assert got != pytest.approx(float(np.mean(durations)))  # the median, not the mean of outliers
 
 
 def test_mesh_load_bench_smoke(tmp_path, gl_context):
