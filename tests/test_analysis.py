@@ -31,6 +31,7 @@ from cubicbrdf.analysis import (
     whole_lobe_errors,
 )
 from cubicbrdf.cli import main
+from _support import split_variant
 
 SMALL_N = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 25.0])
 DENSE = 200_001
@@ -48,6 +49,8 @@ def _paper_cubic(x, n):
 
 
 def reference(model, x, n):
+    """An independent formula per model, by name on purpose (the analysis' model sets come from
+    the registry's tags; a model tagged there without a formula here fails loudly, below)."""
     x = np.asarray(x, dtype=np.float64)
     q = 0.5 ** (1.0 / n)
     if model == "exact":
@@ -71,7 +74,11 @@ def reference(model, x, n):
     if model == "tail":
         return tail
     cubic = _paper_cubic(x, n)[0]
-    return cubic if model == "cubic" else np.where(x >= q, cubic, tail)
+    if model == "cubic":
+        return cubic
+    if model == "combined":
+        return np.where(x >= q, cubic, tail)
+    raise KeyError(f"no independent reference for model {model!r}: write its formula in reference()")
 
 
 def brute_max(values, x):
@@ -244,15 +251,16 @@ def _float16_cosines():
     return np.frombuffer(np.arange(0, 0x3C01, dtype="<u2").tobytes(), dtype="<f2")
 
 
-@pytest.mark.parametrize("model", ["exact", "combined", "schlick", "sg", "power_k4", "tail"])
+@pytest.mark.parametrize("model", FLOAT16_MODELS)
 def test_float16_matches_a_per_n_loop(model):
     n_values = [1.0, 2.0, 7.0, 25.0, 256.0]
     got = float16_errors(n_values, models=[model])[model].value
+    method, options = split_variant(model)
     v16 = _float16_cosines()
     for i, n in enumerate(n_values):
         with np.errstate(all="ignore"):
-            f16 = lobe(v16, n, model).astype(np.float64)
-            f64 = lobe(v16.astype(np.float64), n, model)
+            f16 = lobe(v16, n, method, **options).astype(np.float64)
+            f64 = lobe(v16.astype(np.float64), n, method, **options)
         assert got[i] == pytest.approx(np.abs(f16 - f64).max(), rel=1e-9, abs=1e-15)
 
 
@@ -268,8 +276,8 @@ def test_float16_with_the_cosine_rounded_matches_dense_sampling():
 
 
 def test_float16_overflow_counts_as_infinite():
-    got = float16_errors([1000.0], models=["cubic", "combined", "combined_monomial"])
-    assert np.isinf(got["cubic"].value[0]) and np.isinf(got["combined_monomial"].value[0])
+    got = float16_errors([1000.0], models=["cubic", "combined", "combined:monomial"])
+    assert np.isinf(got["cubic"].value[0]) and np.isinf(got["combined:monomial"].value[0])
     assert got["combined"].value[0] < 0.01  # the stable forms stay finite
 
 
@@ -383,6 +391,7 @@ def test_cli_prints_the_table(capsys):
         assert text in out
 
 
+@pytest.mark.slow
 def test_cli_writes_json_and_figures(tmp_path, capsys):
     target, figures = tmp_path / "accuracy.json", tmp_path / "figs"  # figs is created, a JSON folder must exist
     assert main(["analyze", "--n-max", "4", "--json", str(target), "--figures", str(figures)]) == 0
