@@ -90,6 +90,7 @@ def test_error_vs_angle_panels():
     assert [ax.get_title().split(" (")[0] for ax in axes.flat[:3]] == ["n = 5", "n = 25", "n = 100"]
 
 
+@pytest.mark.slow
 def test_write_figures_writes_every_figure(report, tmp_path):
     paths = write_figures(report, tmp_path)
     assert [p.name for p in paths] == [f"{stem}.{fmt}" for stem in FIGURES for fmt in ("png", "svg")]
