@@ -40,7 +40,7 @@ Public objects
   :func:`cubic_outside_epicentre`, :func:`first_n_above`
 - :class:`ErrorCurve`, :class:`TailBand`, :class:`CubicOutside`
 - :data:`EPICENTRE_MODELS`, :data:`TAIL_MODELS`, :data:`WHOLE_LOBE_MODELS`,
-  :data:`FLOAT16_MODELS`, :data:`VARIANTS`, :data:`TAIL_BANDS`, :data:`PAPER_TAIL_BOUNDS`,
+  :data:`FLOAT16_MODELS` (from the registry's tags), :data:`TAIL_BANDS`, :data:`PAPER_TAIL_BOUNDS`,
   :data:`PAPER_EPICENTRE_BOUND`, :data:`PAPER_SCHLICK_RATIO`
 
 References
@@ -62,7 +62,7 @@ import numpy as np
 
 from ._checks import as_cosine, as_exponent, check_choice
 from .coefficients import split_gap, split_point
-from .lobes import LOBE_METHODS
+from .lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name
 
 __all__ = [
     "EPICENTRE_MODELS",
@@ -72,7 +72,6 @@ __all__ = [
     "PAPER_TAIL_BOUNDS",
     "TAIL_BANDS",
     "TAIL_MODELS",
-    "VARIANTS",
     "WHOLE_LOBE_MODELS",
     "AccuracyReport",
     "CubicOutside",
@@ -89,23 +88,32 @@ __all__ = [
     "whole_lobe_errors",
 ]
 
-EPICENTRE_MODELS = ("cubic", "schlick", "sg", "power_k2", "power_k4", "power_k8", "rational4")
-"""Models whose epicentre error is measured (the issue's list)."""
+EPICENTRE_MODELS = models_tagged("epicentre")
+"""Models whose epicentre error is measured: those tagged ``epicentre`` (at import; the functions
+read the registry when called, so models registered later take part)."""
 
-TAIL_MODELS = ("tail", "schlick", "sg", "rational4")
-"""Models whose tail-band relative error is measured."""
+TAIL_MODELS = models_tagged("tail")
+"""Models whose tail-band relative error is measured (tag ``tail``)."""
 
-WHOLE_LOBE_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8", "cubic", "rational4")
-"""Models whose whole-lobe absolute error is measured (the cubic to show why it fails)."""
+WHOLE_LOBE_MODELS = models_tagged("whole_lobe")
+"""Models whose whole-lobe absolute error is measured (tag ``whole_lobe``; the cubic to show why it fails)."""
 
-VARIANTS: Mapping[str, tuple[str, Mapping[str, Any]]] = {
-    "combined_monomial": ("combined", {"form": "monomial"}),
-}
-"""Names for a model with options: ``combined_monomial`` is the paper's formulas as written."""
 
-FLOAT16_MODELS = ("exact", "combined", "tail", "cubic", "schlick", "sg",
-                  "power_k2", "power_k4", "power_k8", "combined_monomial", "rational4")
-"""Models evaluated in float16; ``exact`` is the floor set by float16 rounding itself."""
+def _float16_models() -> tuple[str, ...]:
+    out = []
+    for name in models_tagged("float16"):
+        out.append(name)
+        if "float16_monomial" in LOBE_METHODS[name].tags:
+            out.append(model_key(name, {"form": "monomial"}))
+    return tuple(out)
+
+
+FLOAT16_MODELS = _float16_models()
+"""Models evaluated in float16 (tag ``float16``, and ``MODEL:monomial`` for tag ``float16_monomial``);
+``exact`` is the floor set by float16 rounding itself."""
+
+_DEFAULTS = {"epicentre": lambda: models_tagged("epicentre"), "tail": lambda: models_tagged("tail"),
+             "whole_lobe": lambda: models_tagged("whole_lobe"), "float16": _float16_models}
 
 TAIL_BANDS = ((0.42, 0.5), (0.37, 0.42), (0.27, 0.37), (0.1, 0.27), (0.01, 0.1))
 """Tail bands (lo, hi) on the lobe value: the paper's three, then two further out."""
@@ -284,8 +292,8 @@ def _maximise(objective: Objective, points: np.ndarray, n: np.ndarray, grid: Gri
 
 # ----------------------------------------------------------------------------- models and errors
 def _model_spec(model: str):
-    method, options = VARIANTS.get(model, (model, {}))
-    spec = LOBE_METHODS[check_choice(method, LOBE_METHODS, what="model")]
+    method, options = parse_model_name(model)
+    spec = LOBE_METHODS[method]
     return spec, spec.resolve_options(options)
 
 
@@ -306,13 +314,13 @@ def _evaluator(model: str, derivative: bool = False,
     return lambda x, n: func(as_cosine(x), as_exponent(n), **options)
 
 
-def _check_models(models: Sequence[str]) -> tuple[str, ...]:
+def _check_models(models: Sequence[str] | None, default: str) -> tuple[str, ...]:
+    """Model names in their one spelling (``MODEL`` or ``MODEL:FORM``); None: the registry's models for ``default``."""
+    if models is None:
+        return _DEFAULTS[default]()
     if isinstance(models, str):
         raise TypeError(f"models must be a sequence of model names, got the string {models!r}")
-    out = []
-    for name in models:
-        out.append(name if name in VARIANTS else check_choice(name, [*LOBE_METHODS, *VARIANTS], what="model"))
-    return tuple(out)
+    return tuple(model_key(*parse_model_name(name)) for name in models)
 
 
 _exact = _evaluator("exact")
@@ -349,7 +357,7 @@ class ErrorCurve:
     Attributes
     ----------
     model : str
-        Model name (a :data:`cubicbrdf.LOBE_METHODS` key or a :data:`VARIANTS` key).
+        Model name, ``MODEL`` or ``MODEL:FORM`` (:func:`cubicbrdf.lobes.model_key`).
     measure : str
         ``"abs"`` or ``"rel"`` (fractions).
     n : numpy.ndarray
@@ -397,7 +405,7 @@ def _epicentre_domain(grid: Grid) -> Callable[[np.ndarray], np.ndarray]:
     return lambda n: _uniform(split_point(n), np.ones_like(n), grid.points)
 
 
-def epicentre_errors(n: Any, models: Sequence[str] = EPICENTRE_MODELS,
+def epicentre_errors(n: Any, models: Sequence[str] | None = None,
                      grid: Grid = Grid()) -> dict[str, dict[str, ErrorCurve]]:
     r"""Maximum absolute and relative error of each model on the epicentre, for each n.
 
@@ -411,7 +419,7 @@ def epicentre_errors(n: Any, models: Sequence[str] = EPICENTRE_MODELS,
     n : array_like
         Exponents, each finite and >= 1.
     models : sequence of str
-        Model names (default :data:`EPICENTRE_MODELS`).
+        Model names (default: the registry's models tagged ``epicentre``).
     grid : Grid
         How the maxima are searched for.
 
@@ -430,7 +438,7 @@ def epicentre_errors(n: Any, models: Sequence[str] = EPICENTRE_MODELS,
     >>> [round(float(v), 6) for v in e["cubic"]["abs"].value]
     [0.0, 0.004366]
     """
-    n, models = _check_n(n), _check_models(models)
+    n, models = _check_n(n), _check_models(models, "epicentre")
     domain = _epicentre_domain(grid)
     return {
         m: {"abs": _curve(m, "abs", n, _abs_error(m), domain, grid),
@@ -499,7 +507,7 @@ def _check_bands(bands: Sequence[tuple[float, float]]) -> tuple[tuple[float, flo
 
 
 def tail_band_errors(n: Any, bands: Sequence[tuple[float, float]] = TAIL_BANDS,
-                     models: Sequence[str] = TAIL_MODELS, grid: Grid = Grid()) -> tuple[TailBand, ...]:
+                     models: Sequence[str] | None = None, grid: Grid = Grid()) -> tuple[TailBand, ...]:
     r"""Relative (and absolute) error of each model in each tail band, for each n.
 
     .. math::
@@ -518,7 +526,7 @@ def tail_band_errors(n: Any, bands: Sequence[tuple[float, float]] = TAIL_BANDS,
     bands : sequence of (lo, hi)
         Bands on the lobe value, 0 < lo < hi <= 1 (default :data:`TAIL_BANDS`).
     models : sequence of str
-        Model names (default :data:`TAIL_MODELS`).
+        Model names (default: those tagged ``tail``).
     grid : Grid
         How the maxima are searched for.
 
@@ -536,7 +544,7 @@ def tail_band_errors(n: Any, bands: Sequence[tuple[float, float]] = TAIL_BANDS,
     >>> round(float(band.on_lobe["tail"].value[0]), 5)
     0.0132
     """
-    n, models, bands = _check_n(n), _check_models(models), _check_bands(bands)
+    n, models, bands = _check_n(n), _check_models(models, "tail"), _check_bands(bands)
     out = []
     for lo, hi in bands:
         on_lobe = _lobe_band(lo, hi, grid)
@@ -562,7 +570,7 @@ def _whole_lobe_domain(grid: Grid) -> Callable[[np.ndarray], np.ndarray]:
     return domain
 
 
-def whole_lobe_errors(n: Any, models: Sequence[str] = WHOLE_LOBE_MODELS,
+def whole_lobe_errors(n: Any, models: Sequence[str] | None = None,
                       grid: Grid = Grid()) -> dict[str, ErrorCurve]:
     r"""Maximum absolute error of each model over the whole lobe, for each n.
 
@@ -573,7 +581,7 @@ def whole_lobe_errors(n: Any, models: Sequence[str] = WHOLE_LOBE_MODELS,
     n : array_like
         Exponents, each finite and >= 1.
     models : sequence of str
-        Model names (default :data:`WHOLE_LOBE_MODELS`).
+        Model names (default: those tagged ``whole_lobe``).
     grid : Grid
         How the maxima are searched for.
 
@@ -591,7 +599,7 @@ def whole_lobe_errors(n: Any, models: Sequence[str] = WHOLE_LOBE_MODELS,
     >>> round(float(e["combined"].value[0]), 4), round(float(e["cubic"].value[0]), 2)
     (0.0967, 22.88)
     """
-    n, models = _check_n(n), _check_models(models)
+    n, models = _check_n(n), _check_models(models, "whole_lobe")
     domain = _whole_lobe_domain(grid)
     return {m: _curve(m, "abs", n, _abs_error(m), domain, grid) for m in models}
 
@@ -637,7 +645,7 @@ def _float16_curves(n: np.ndarray, models: tuple[str, ...]) -> tuple[dict[str, E
     return arithmetic, rounded
 
 
-def float16_errors(n: Any, models: Sequence[str] = FLOAT16_MODELS,
+def float16_errors(n: Any, models: Sequence[str] | None = None,
                    against: str = "model") -> dict[str, ErrorCurve]:
     r"""Whole-lobe maximum absolute error of each model evaluated in float16 (numpy), per n.
 
@@ -663,7 +671,7 @@ def float16_errors(n: Any, models: Sequence[str] = FLOAT16_MODELS,
     n : array_like
         Exponents, each finite and >= 1.
     models : sequence of str
-        Model names (default :data:`FLOAT16_MODELS`).
+        Model names (default: those tagged ``float16``).
     against : {"model", "exact"}
         The reference, as above.
 
@@ -684,7 +692,7 @@ def float16_errors(n: Any, models: Sequence[str] = FLOAT16_MODELS,
     >>> round(float(e["exact"].value[0]), 3)  # the rounding of the cosine alone
     0.061
     """
-    n, models = _check_n(n), _check_models(models)
+    n, models = _check_n(n), _check_models(models, "float16")
     against = check_choice(against, ("model", "exact"), what="reference")
     return _float16_curves(n, models)[0 if against == "model" else 1]
 
@@ -888,7 +896,7 @@ def analyze(n_min: Any = 1, n_max: Any = 256, n_log: Any = None, grid: Grid = Gr
     if not isinstance(grid, Grid):
         raise TypeError(f"grid must be a Grid, got {grid!r} ({type(grid).__name__})")
     n = exponents(n_min, n_max, n_log)
-    float16, float16_input = _float16_curves(n, FLOAT16_MODELS)
+    float16, float16_input = _float16_curves(n, _float16_models())
     return AccuracyReport(
         n=n,
         integer_n=n_log is None,

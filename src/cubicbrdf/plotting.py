@@ -47,7 +47,9 @@ from matplotlib.figure import Figure
 from ._checks import check_choice
 from .analysis import PAPER_EPICENTRE_BOUND, PAPER_TAIL_BOUNDS, AccuracyReport
 from .coefficients import split_point
-from .lobes import LOBE_METHODS, lobe
+from collections.abc import Mapping
+
+from .lobes import LOBE_METHODS, lobe, models_tagged, parse_model_name, variants
 
 __all__ = [
     "FIGURES",
@@ -66,26 +68,42 @@ __all__ = [
     "write_figures",
 ]
 
-COLOURS = {
-    "exact": "black", "combined": "tab:blue", "cubic": "tab:orange", "tail": "tab:green",
-    "schlick": "tab:red", "sg": "tab:purple", "power_k2": "tab:brown", "power_k4": "tab:pink",
-    "power_k8": "tab:olive", "combined_monomial": "tab:cyan", "rational4": "tab:gray",
-}
-"""One colour per model, the same in every figure."""
+class _Colours(Mapping):
+    """Model (``MODEL`` or ``MODEL:FORM``) -> its colour, read from the registry (:attr:`LobeModel.colours`)."""
+
+    def __getitem__(self, key: str) -> str:
+        name, options = _parse(key)
+        return LOBE_METHODS[name].colour(options.get("form", ""))
+
+    def __iter__(self):
+        return iter(variants())
+
+    def __len__(self) -> int:
+        return len(variants())
+
+
+def _parse(key: str) -> tuple[str, dict]:
+    try:
+        return parse_model_name(key)
+    except (ValueError, TypeError):
+        raise KeyError(key) from None
+
+
+COLOURS: Mapping[str, str] = _Colours()
+"""One colour per model and form, the same in every figure (declared by each model)."""
 
 FORMATS = ("png", "svg", "pdf")
 """File formats :func:`write_figures` accepts."""
 
 _RC = {"svg.fonttype": "none", "svg.hashsalt": "cubicbrdf"}
-_ERROR_MODELS = ("combined", "schlick", "sg", "power_k2", "power_k4", "power_k8", "rational4")
 
 FigureAxes = tuple[Figure, Any]
 
 
 def _label(model: str) -> str:
-    if model == "combined_monomial":
-        return "combined gg, paper's monomial form"
-    return LOBE_METHODS[model].label
+    name, options = parse_model_name(model)
+    form = options.get("form", "stable")
+    return LOBE_METHODS[name].label + ("" if form == "stable" else f", paper's {form} form")
 
 
 def _figure(ncols: int = 1, nrows: int = 1, size: tuple[float, float] = (7.0, 4.4)) -> tuple[Figure, Any]:
@@ -388,7 +406,7 @@ def plot_whole_lobe_error_vs_n(report: AccuracyReport, filename: Any = None) -> 
 
 
 def plot_error_vs_angle(n_values: Sequence[float] = (5, 25, 100, 256),
-                        models: Sequence[str] = _ERROR_MODELS, filename: Any = None) -> FigureAxes:
+                        models: Sequence[str] | None = None, filename: Any = None) -> FigureAxes:
     r"""Signed error :math:`f(x) - x^n` against the angle, one panel per n.
 
     Each panel spans the angles where :math:`x^n \ge 10^{-3}` (and a little
@@ -398,8 +416,8 @@ def plot_error_vs_angle(n_values: Sequence[float] = (5, 25, 100, 256),
     ----------
     n_values : sequence of float
         Exponents, one panel each (2 columns).
-    models : sequence of str
-        Models to draw.
+    models : sequence of str, optional
+        Models to draw (default: those tagged ``error_plots``).
     filename : path or sequence of paths, optional
         Where to save the figure.
 
@@ -417,6 +435,7 @@ def plot_error_vs_angle(n_values: Sequence[float] = (5, 25, 100, 256),
     >>> axes.shape
     (2,)
     """
+    models = models_tagged("error_plots") if models is None else models
     rows = (len(n_values) + 1) // 2
     fig, axes = _figure(ncols=min(2, len(n_values)), nrows=rows, size=(8.0, 3.2 * rows + 0.6))
     axes = np.atleast_1d(axes)

@@ -51,15 +51,9 @@ def positive_number(option: str, low: float, high: float) -> Any:
 
 def model_spec(text: str, where: str) -> tuple[str, dict[str, Any]]:
     """``"combined:monomial"`` -> ``("combined", {"form": "monomial"})``, checked; errors name ``where``."""
-    from ..lobes import get_model
+    from ..lobes import parse_model_name
 
-    name, sep, form = text.strip().partition(":")
-    if not name or (sep and not form):
-        raise UsageError(f"{where}: {text!r} is not a model name (MODEL or MODEL:FORM)")
     try:
-        model = get_model(name)
-        options = {"form": form} if form else {}
-        model.resolve_options(options)
+        return parse_model_name(text, what="method")
     except (ValueError, TypeError) as exc:
         raise UsageError(f"{where} {text.strip()!r}: {exc}") from None
-    return model.name, options

@@ -69,7 +69,9 @@ def _cmd_table(args: argparse.Namespace) -> int:
 
 
 def _demo_table() -> str:
-    names = ["exact", "combined", "cubic", "tail", "schlick", "sg", "power_k2", "power_k4", "power_k8"]
+    from ..lobes import models_tagged
+
+    names = list(models_tagged("demo"))
     lines = []
     header = f"{'n':>5} {'x':>6} " + " ".join(f"{m:>9}" for m in names)
     for n in DEMO_N:

@@ -18,21 +18,14 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from .._checks import as_exponent
-from ..coefficients import (
-    cubic_coefficients,
-    cubic_stable_coefficients,
-    rational4_coefficients,
-    split_point,
-    tail_coefficients,
-    tail_stable_coefficients,
-)
-from ..lobes import get_model
+from ..lobes import registry, resolve_model
+from ..lobes.model import ShaderSpec, model_key, resolve_path
+from ..lobes.model import version as _registry_version
 
 __all__ = [
     "OPERATION_KINDS",
@@ -92,40 +85,35 @@ def _f(v: Any) -> float:
     return float(np.asarray(v))
 
 
-def _power_k_uniforms(n, k=4.0, **_):
-    return {"scale": _f(np.sqrt(n / k)), "k": float(k)}
+def _uniforms(spec: ShaderSpec) -> Callable[..., dict[str, float]]:
+    return lambda n, **options: {k: _f(v) for k, v in spec.coefficients(n, **options)._asdict().items()}
 
 
-_LOBES = [
-    ShaderLobe("exact", "exact", "cubicbrdf_exact", "CubicbrdfExact", ("n",), lambda n, **_: {"n": _f(n)}),
-    ShaderLobe("schlick", "schlick", "cubicbrdf_schlick", "CubicbrdfSchlick", ("nm1",),
-               lambda n, **_: {"nm1": _f(n - 1.0)}),
-    ShaderLobe("sg", "sg", "cubicbrdf_sg", "CubicbrdfSg", ("k",), lambda n, **_: {"k": _f(n / np.log(2.0))}),
-    ShaderLobe("power_k", "power_k", "cubicbrdf_power_k", "CubicbrdfPowerK", ("scale", "k"), _power_k_uniforms),
-    *[ShaderLobe(f"power_k{k}", "power_k", f"cubicbrdf_power_k{k}", "CubicbrdfPowerK", ("scale", "k"),
-                 _power_k_uniforms) for k in (2, 4, 8)],
-    ShaderLobe("cubic", "cubic", "cubicbrdf_cubic", "CubicbrdfCubic", ("inv_s", "h1", "h2"),
-               lambda n, **_: {k: _f(v) for k, v in cubic_stable_coefficients(n)._asdict().items()}),
-    ShaderLobe("cubic:monomial", "cubic", "cubicbrdf_cubic_monomial", "CubicbrdfCubicMonomial", ("a", "b", "c"),
-               lambda n, **_: {k: _f(v) for k, v in cubic_coefficients(n)._asdict().items() if k != "d"}),
-    ShaderLobe("tail", "tail", "cubicbrdf_tail", "CubicbrdfTail", ("alpha", "beta"),
-               lambda n, **_: {k: _f(v) for k, v in tail_stable_coefficients(n)._asdict().items()}),
-    ShaderLobe("tail:monomial", "tail", "cubicbrdf_tail_monomial", "CubicbrdfTailMonomial", ("A", "B"),
-               lambda n, **_: {k: _f(v) for k, v in tail_coefficients(n)._asdict().items()}),
-    ShaderLobe("combined", "combined", "cubicbrdf_combined", "CubicbrdfCombined",
-               ("inv_s", "h1", "h2", "alpha", "beta"),
-               lambda n, **_: {**{k: _f(v) for k, v in cubic_stable_coefficients(n)._asdict().items()},
-                               **{k: _f(v) for k, v in tail_stable_coefficients(n)._asdict().items()}}),
-    ShaderLobe("combined:monomial", "combined", "cubicbrdf_combined_monomial", "CubicbrdfCombinedMonomial",
-               ("q", "a", "b", "c", "A", "B"),
-               lambda n, **_: {"q": _f(split_point(n)),
-                               **{k: _f(v) for k, v in cubic_coefficients(n)._asdict().items() if k != "d"},
-                               **{k: _f(v) for k, v in tail_coefficients(n)._asdict().items()}}),
-    ShaderLobe("rational4", "rational4", "cubicbrdf_rational4", "CubicbrdfRational4", ("inv_s", "a", "b", "c"),
-               lambda n, **_: {k: _f(v) for k, v in rational4_coefficients(n)._asdict().items()}),
-]
+class _ShaderTable(Mapping):
+    """:data:`SHADER_LOBES`, derived from the model registry (rebuilt when a model is registered)."""
 
-SHADER_LOBES: Mapping[str, ShaderLobe] = MappingProxyType({lobe.key: lobe for lobe in _LOBES})
+    def _table(self) -> dict[str, ShaderLobe]:
+        if self.__dict__.get("_version") != _registry_version():
+            table = {}
+            for name, model in registry().items():
+                for form, spec in model.shaders.items():
+                    key = model_key(name, {"form": form})
+                    table[key] = ShaderLobe(key, model.glsl, spec.function, spec.struct, spec.fields, _uniforms(spec))
+            self.__dict__.update(_cache=table, _version=_registry_version())
+        return self.__dict__["_cache"]
+
+    def __getitem__(self, key: str) -> ShaderLobe:
+        return self._table()[key]
+
+    def __iter__(self):
+        return iter(self._table())
+
+    def __len__(self) -> int:
+        return len(self._table())
+
+
+SHADER_LOBES: Mapping[str, ShaderLobe] = _ShaderTable()
+"""Every model and form in shader code, keyed ``model`` or ``model:form`` (derived from the registry)."""
 
 
 def shader_lobe(method: str, **options: Any) -> ShaderLobe:
@@ -138,10 +126,8 @@ def shader_lobe(method: str, **options: Any) -> ShaderLobe:
     >>> shader_lobe("cubic", form="monomial").struct
     'CubicbrdfCubicMonomial'
     """
-    model = get_model(method)
-    resolved = model.resolve_options(options)
-    key = model.name if resolved.get("form", "stable") == "stable" else f"{model.name}:{resolved['form']}"
-    return SHADER_LOBES[key]
+    model, resolved = resolve_model(method, options)
+    return SHADER_LOBES[model_key(model.name, resolved)]
 
 
 def shader_uniforms(method: str, n: Any, **options: Any) -> dict[str, float]:
@@ -164,25 +150,30 @@ def shader_uniforms(method: str, n: Any, **options: Any) -> dict[str, float]:
     >>> shader_uniforms("tail", 1.0)
     {'alpha': 1.0, 'beta': 0.0}
     """
-    model = get_model(method)
-    resolved = model.resolve_options(options)
+    model, resolved = resolve_model(method, options)
     n = as_exponent(n)
     if n.ndim:
         raise TypeError(f"n must be a single number for shader uniforms, got an array of shape {n.shape}")
-    lobe = shader_lobe(method, **options)
+    lobe = SHADER_LOBES[model_key(model.name, resolved)]
     values = lobe.uniforms(n[()], **resolved)
     return {field: values[field] for field in lobe.fields}
 
 
 @cache
-def glsl_source(file: str) -> str:
-    """The text of one GLSL file of this package (``"combined"`` -> combined.glsl)."""
+def _package_glsl(file: str) -> str:
     return resources.files(__package__).joinpath(f"{file}.glsl").read_text()
 
 
+def glsl_source(file: str) -> str:
+    """The text of one GLSL file: a stem of this package's (``"combined"`` -> combined.glsl) or a path."""
+    path = resolve_path(file)
+    return _package_glsl(file) if path is None else path.read_text()
 
-_FILE_REQUIRES = {"combined": ("cubic", "tail")}
-"""GLSL files whose functions another file calls (combined.glsl uses the pieces')."""
+
+
+def _file_requires() -> dict[str, tuple[str, ...]]:
+    """GLSL files whose functions another file calls (combined.glsl uses the pieces'), from the models."""
+    return {model.glsl: model.requires for model in registry().values() if model.requires}
 
 _STRUCT = re.compile(r"^struct (\w+) \{(.*?)^\};", re.M | re.S)
 
@@ -208,9 +199,10 @@ def library_source(keys: Iterable[str]) -> str:
     each uniform field in every iteration, which made the five-field
     combined lobe cost 1.6x pow instead of 0.36x (docs/performance.md).
     """
-    order = [lobe.file for lobe in _LOBES]
+    order = list(dict.fromkeys(model.glsl for model in registry().values()))
+    requires = _file_requires()
     wanted = {SHADER_LOBES[k].file for k in keys}
-    wanted |= {dep for f in wanted for dep in _FILE_REQUIRES.get(f, ())}
+    wanted |= {dep for f in wanted for dep in requires.get(f, ())}
     files = sorted(wanted, key=order.index)
     parts = []
     for file in files:
@@ -223,10 +215,9 @@ def library_source(keys: Iterable[str]) -> str:
 _OPS = re.compile(r"^// ops: (?P<ops>[^(\n]*).*\nfloat (?P<fn>\w+)\(", re.M)
 
 
-@cache
 def _all_operation_counts() -> dict[str, dict[str, int]]:
     counts = {}
-    for file in dict.fromkeys(lobe.file for lobe in _LOBES):
+    for file in dict.fromkeys(model.glsl for model in registry().values()):
         for m in _OPS.finditer(glsl_source(file)):
             counts[m["fn"]] = {k: int(v) for k, v in (item.split("=") for item in m["ops"].split())}
     return counts

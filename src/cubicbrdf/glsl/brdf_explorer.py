@@ -28,15 +28,21 @@ from ..coefficients import RATIONAL4_POLYNOMIALS
 from ..lobes import LOBE_METHODS, get_model
 from . import glsl_source, library_source, shader_lobe
 
-__all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_file", "parse_brdf"]
+__all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_explorer_models", "brdf_file", "parse_brdf"]
 
 RESERVED_NAMES = frozenset(
     "gamma brightness exposure incidentVector incidentTheta incidentPhi useNDotL useLogPlot drawColor "
     "colorMask thetaH thetaD phiD phiV nSamples".split()
 )
 
-BRDF_EXPLORER_MODELS = tuple(LOBE_METHODS)
-"""Models of the ``model="all"`` file, in the order of its ``model`` parameter."""
+def brdf_explorer_models() -> tuple[str, ...]:
+    """Models of the ``model="all"`` file, in the order of its ``model`` parameter: every registered
+    model whose shader declares an in-shader ``from_n`` (BRDF Explorer has no host to compute coefficients)."""
+    return tuple(name for name, model in LOBE_METHODS.items() if model.shader().from_n)
+
+
+BRDF_EXPLORER_MODELS = brdf_explorer_models()
+"""The built-in models of the ``model="all"`` file (:func:`brdf_explorer_models` at import)."""
 
 
 def _from_n_source() -> str:
@@ -57,12 +63,14 @@ def _from_n_blocks() -> dict[str, str]:
 
 
 def _coefficient_call(method: str) -> str:
+    """``from_n(n[, option...])``: a preset's fixed options as literals, free ones as sliders of that name."""
     model = get_model(method)
-    family = "power_k" if model.name.startswith("power_k") else model.name
-    if family == "power_k":
-        k = model.fixed.get("k")
-        return f"cubicbrdf_power_k_from_n(n, {float(k)!r})" if k else "cubicbrdf_power_k_from_n(n, k)"
-    return f"cubicbrdf_{family}_from_n(n)"
+    spec = model.shader()
+    if not spec.from_n:
+        raise ValueError(f"model {model.name!r} has no in-shader from_n function; BRDF Explorer cannot use it")
+    extra = [repr(float(model.fixed[name])) if name in model.fixed else name
+             for name in (*model.fixed, *model.options) if name != "form"]
+    return f"{spec.from_n}({', '.join(['n', *extra])})"
 
 
 def _needed_from_n(calls: list[str]) -> str:
@@ -93,14 +101,14 @@ def brdf_file(model: str = "combined") -> str:
     >>> any(line.startswith("#") for line in text.splitlines())
     False
     """
-    methods = list(BRDF_EXPLORER_MODELS) if normalise_name(model, "model") == "all" else [get_model(model).name]
+    methods = list(brdf_explorer_models()) if normalise_name(model, "model") == "all" else [get_model(model).name]
     lobes = [shader_lobe(m) for m in methods]
     calls = [_coefficient_call(m) for m in methods]
     params = ["float n 1 1000 100", "bool useApproximation 1", "color specColor 1 1 1"]
     if len(methods) > 1:
         params.insert(1, f"float model 0 {len(methods) - 1} {methods.index('combined')}")
-    if any(c.endswith("(n, k)") for c in calls):
-        params.insert(-1, "float k 1 16 4")
+    for name, default in {o: d for m in methods for o, d in get_model(m).options.items() if o != "form"}.items():
+        params.insert(-1, f"float {name} 1 16 {default:g}")  # a free option of a model: a slider
     if len(methods) == 1:
         approx = f"{lobes[0].function}(x, {calls[0]})"
         legend = f"// model: {methods[0]} ({get_model(methods[0]).label})"

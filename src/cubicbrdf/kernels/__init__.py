@@ -114,13 +114,15 @@ def available() -> bool:
 
 
 def load(name: str) -> ModuleType:
-    """Import the kernel module ``cubicbrdf.kernels.<name>`` (imports numba on first use).
+    """Import the kernel module ``cubicbrdf.kernels.<name>``, or ``name`` itself when it is dotted or not ours.
 
-    Raises ImportError when numba is missing or broken; :func:`available`
-    then turns false, so ``backend="auto"`` falls back to numpy.
+    (A model registered from outside names its own module.) Imports numba
+    on first use. Raises ImportError when numba is missing or broken;
+    :func:`available` then turns false, so ``backend="auto"`` falls back to numpy.
     """
+    ours = importlib.util.find_spec(f"{__name__}.{name}") if "." not in name else None
     try:
-        return importlib.import_module(f"{__name__}.{name}")
+        return importlib.import_module(f"{__name__}.{name}" if ours is not None else name)
     except ImportError:
         _numba_state["available"] = False
         raise

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..lobes.power_k import DEFAULT_K, POW_MAX_K
+from ..lobes.power_k import DEFAULT_K, POW_MAX_K, power_k_coefficients
 from ._common import JIT, at, clamp, launch
 
 
@@ -61,4 +61,4 @@ def kernel(x, out, serial, scale, k, half_pi):
 
 def _value(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:
     chosen = kernel if k <= POW_MAX_K else log_kernel
-    return launch(x, n, chosen, (np.sqrt(n / k),), uniforms=(k, np.pi / 2), parallel_min=1 << 14)
+    return launch(x, n, chosen, (power_k_coefficients(n, k).scale,), uniforms=(k, np.pi / 2), parallel_min=1 << 14)

@@ -21,10 +21,13 @@ evaluators here or (``backend=``) to the compiled kernels of
 
 from __future__ import annotations
 
+import importlib.util
 import math
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
-from types import MappingProxyType, ModuleType
+import os
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -36,7 +39,6 @@ from .._checks import (
     as_exponent,
     check_broadcast,
     check_choice,
-    check_options,
     finish,
     keeps_masks,
     prepare,
@@ -44,6 +46,7 @@ from .._checks import (
 )
 from . import combined, cubic, exact, lagarde2012, power_k, rational4, schlick1994, tail
 from ._forms import check_form
+from .model import LobeModel, ShaderSpec, model_key, models_tagged, parse_model_name, register, registry, shader_spec, variants
 from .combined import combined_lobe, combined_lobe_derivative
 from .cubic import cubic_lobe, cubic_lobe_derivative
 from .exact import exact_lobe, exact_lobe_derivative
@@ -56,6 +59,14 @@ from .tail import tail_lobe, tail_lobe_derivative
 __all__ = [
     "LOBE_METHODS",
     "LobeModel",
+    "ShaderSpec",
+    "model_key",
+    "models_tagged",
+    "parse_model_name",
+    "register_model",
+    "resolve_model",
+    "shader_spec",
+    "variants",
     "combined_lobe",
     "combined_lobe_derivative",
     "cubic_lobe",
@@ -78,93 +89,85 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class LobeModel:
-    """One lobe model: its evaluators, the options it takes and where it comes from.
+for _module in (exact, schlick1994, power_k, lagarde2012, cubic, tail, combined, rational4):
+    for _model in getattr(_module, "MODELS", None) or (_module.MODEL,):
+        register(_model)
 
-    Attributes
-    ----------
-    name : str
-        Method name as used by :func:`lobe`, the CLI and every tool.
-    value, derivative : callable
-        Private evaluators ``(x, n, **options)`` on already validated input
-        (clamped ``x`` in its dtype, float64 ``n``).
-    options : mapping
-        Keyword options and their defaults; ``fixed`` holds preset values.
-    label : str
-        Human-readable name for tables and figures.
-    reference : str
-        Where the model comes from.
-    exact_at_one : bool
-        Whether n = 1 gives exactly x.
-    kernel : str or None
-        Module of :mod:`cubicbrdf.kernels` with the compiled value kernel
-        (its ``_value(x, n, **options)`` takes x unclamped); None if none.
-    """
+LOBE_METHODS: Mapping[str, LobeModel] = registry()
+"""Every registered lobe model by name (a live read-only view of the registry, :mod:`.model`)."""
 
-    name: str
-    value: Callable[..., Any]
-    derivative: Callable[..., Any]
-    label: str
-    reference: str
-    options: Mapping[str, Any] = field(default_factory=dict)
-    fixed: Mapping[str, Any] = field(default_factory=dict)
-    exact_at_one: bool = True
-    kernel: str | None = None
-
-    def resolve_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
-        """Check ``options`` against this model's and return the full set to pass on."""
-        check_options(f"method {self.name!r}", options, self.options)
-        resolved = {**self.options, **self.fixed, **options}
-        if "form" in resolved:
-            resolved["form"] = check_form(resolved["form"])
-        if "k" in resolved:
-            resolved["k"] = power_k._check_k(resolved["k"])
-        return resolved
-
-
-_PAPER = "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43"
-_FORM = {"form": "stable"}
-
-
-def _power_k_preset(k: float) -> LobeModel:
-    return LobeModel(
-        f"power_k{int(k)}", power_k._value, power_k._derivative, f"power-k (k={int(k)})",
-        "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023", fixed={"k": float(k)},
-        exact_at_one=False, kernel="power_k",
-    )
-
-
-LOBE_METHODS: Mapping[str, LobeModel] = MappingProxyType({
-    "exact": LobeModel("exact", exact._value, exact._derivative, "exact x^n",
-                       "Phong 1975 / Blinn 1977", kernel="exact"),
-    "schlick": LobeModel("schlick", schlick1994._value, schlick1994._derivative, "Schlick 1994",
-                         "Schlick, Graphics Gems IV, 1994", kernel="schlick1994"),
-    "power_k": LobeModel("power_k", power_k._value, power_k._derivative, "power-k",
-                         "cos^k of a scaled angle", options={"k": power_k.DEFAULT_K},
-                         exact_at_one=False, kernel="power_k"),
-    "power_k2": _power_k_preset(2),
-    "power_k4": _power_k_preset(4),
-    "power_k8": _power_k_preset(8),
-    "sg": LobeModel("sg", lagarde2012._value, lagarde2012._derivative, "spherical Gaussian",
-                    "Lagarde 2012", exact_at_one=False, kernel="lagarde2012"),
-    "cubic": LobeModel("cubic", cubic._value, cubic._derivative, "cubic (paper)", _PAPER,
-                       options=_FORM, kernel="cubic"),
-    "tail": LobeModel("tail", tail._value, tail._derivative, "rational tail (paper)", _PAPER,
-                      options=_FORM, kernel="tail"),
-    "combined": LobeModel("combined", combined._value, combined._derivative,
-                          "combined gg (paper)", _PAPER, options=_FORM, kernel="combined"),
-    "rational4": LobeModel("rational4", rational4._value, rational4._derivative, "rational4 x/P(t)^4",
-                           "cubicbrdf, docs/beyond.md", kernel="rational4"),
-})
-
-RECOMMENDED_METHOD = "rational4"
+RECOMMENDED_METHOD = models_tagged("recommended")[0]
 """The method we recommend, on the evidence of docs/beyond.md: one rational
 function, <= 0.515 % of the peak over the whole lobe and <= 0.28 % relative in
 the epicentre for every real n in [1, 1000] (the paper's combined lobe: 10 %
 and 0.70 %), at a fraction of pow's cost: 0.34x pow on llvmpipe (combined
 0.19x) and the same memory-bound throughput as combined on the compiled CPU
 backend. ``lobe()``'s default stays the paper's ``"combined"``."""
+
+
+def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = False) -> tuple[LobeModel, ...]:
+    """Register a lobe model defined outside the package; it is then known to every tool.
+
+    Parameters
+    ----------
+    source : LobeModel or path
+        A :class:`LobeModel`, or a Python file that declares ``MODEL`` (or
+        ``MODELS``) as the package's own model modules do. The model's
+        ``glsl`` is then a path to its GLSL file, and its ``kernel`` (if
+        any) the dotted name of an importable module with ``_value`` (a file
+        registered here is importable under its stem).
+    replace : bool
+        Replace a registered model of the same name instead of refusing it.
+
+    Returns
+    -------
+    tuple of LobeModel
+        The models registered.
+
+    Examples
+    --------
+    See docs/adding-a-model.md; a model is::
+
+        MODEL = LobeModel("mypow", value, derivative, "x^n via exp2", "my note",
+                          shaders={"": shader_spec("mypow", "MypowStruct", coefficients, Record)},
+                          glsl="/path/to/mypow.glsl", kernel_reason="numpy only", tags={"whole_lobe"})
+    """
+    if isinstance(source, LobeModel):
+        return (register(source, replace=replace),)
+    path = Path(source)
+    if path.suffix != ".py" or not path.is_file():
+        raise ValueError(f"source must be a LobeModel or a .py file that declares MODEL, got {str(source)!r}")
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module  # importable by its stem: its kernel (and numba's cache) find it
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        sys.modules.pop(path.stem, None)
+        raise
+    models = getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ())
+    if not models:
+        raise ValueError(f"{str(path)!r} declares neither MODEL nor MODELS")
+    return tuple(register(model, replace=replace) for model in models)
+
+
+def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tuple[LobeModel, dict[str, Any]]:
+    """The model a name stands for (``MODEL`` or ``MODEL:FORM``) and its full, checked options.
+
+    A form in the name and a ``form`` option must agree.
+
+    Examples
+    --------
+    >>> model, options = resolve_model("combined:monomial")
+    >>> model.name, options
+    ('combined', {'form': 'monomial'})
+    """
+    options = dict(options or {})
+    name, named = parse_model_name(method, what="method")
+    if "form" in named and "form" in options and check_form(options["form"]) != named["form"]:
+        raise ValueError(f"method {method!r} contradicts form={options['form']!r}")
+    model = LOBE_METHODS[name]
+    return model, model.resolve_options({**options, **named})
 
 
 def get_model(method: Any) -> LobeModel:
@@ -184,7 +187,7 @@ def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) ->
     """The kernel module to run ``model`` on, or None for numpy (errors for an impossible "numba")."""
     if backend == "numba":
         if model.kernel is None:
-            raise ValueError(f"method {model.name!r} has no compiled kernel; use backend='numpy'")
+            raise ValueError(f"method {model.name!r} has no compiled kernel ({model.kernel_reason}); use backend='numpy'")
         if x.dtype not in _kernels.DTYPES:
             raise TypeError(
                 f"backend 'numba' evaluates float32 and float64, got x of dtype {x.dtype}; "
@@ -266,8 +269,7 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
     >>> bool(np.array_equal(lobe(x, 25, backend="numpy"), lobe(x, 25, backend="numba")))
     True
     """
-    model = get_model(method)
-    resolved = model.resolve_options(options)
+    model, resolved = resolve_model(method, options)
     backend = _backend(backend)
     if backend == "numpy":
         xa, na, scalar = prepare(x, n)
@@ -308,8 +310,7 @@ def lobe_derivative(
     >>> float(lobe_derivative(1.5, 25, method="exact"))  # clamped: flat beyond 1
     0.0
     """
-    model = get_model(method)
-    resolved = model.resolve_options(options)
+    model, resolved = resolve_model(method, options)
     if _backend(backend) == "numba":
         raise ValueError(
             "backend 'numba' has no derivative kernels (derivatives run on numpy); "

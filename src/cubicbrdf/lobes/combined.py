@@ -21,14 +21,15 @@ Romanyuk et al. (2023), the function "gg"; see :mod:`cubicbrdf.coefficients`.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from ..coefficients import split_point
+from ..coefficients import cubic_coefficients, cubic_stable_coefficients, split_point, tail_coefficients, tail_stable_coefficients
 from . import cubic, tail
 from ._forms import check_form
+from .model import LobeModel, shader_spec
 
 __all__ = ["combined_lobe", "combined_lobe_derivative"]
 
@@ -92,3 +93,47 @@ def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     form = check_form(form)
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
+
+
+class CombinedStable(NamedTuple):
+    """The shader struct of the combined lobe: the stable cubic's and the stable tail's."""
+
+    inv_s: np.ndarray
+    h1: np.ndarray
+    h2: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+
+
+class CombinedMonomial(NamedTuple):
+    """The shader struct of the paper's combined lobe as written: q, the cubic's a, b, c, the tail's A, B."""
+
+    q: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+
+
+def _stable_shader(n: Any, **_: Any) -> CombinedStable:
+    return CombinedStable(*cubic_stable_coefficients(n), *tail_stable_coefficients(n))
+
+
+def _monomial_shader(n: Any, **_: Any) -> CombinedMonomial:
+    a, b, c, _d = cubic_coefficients(n)
+    return CombinedMonomial(split_point(n), a, b, c, *tail_coefficients(n))
+
+
+MODEL = LobeModel(
+    "combined", _value, _derivative, "combined gg (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
+    shaders={
+        "stable": shader_spec("cubicbrdf_combined", "CubicbrdfCombined", _stable_shader, CombinedStable,
+                              "cubicbrdf_combined_from_n"),
+        "monomial": shader_spec("cubicbrdf_combined_monomial", "CubicbrdfCombinedMonomial", _monomial_shader,
+                                CombinedMonomial),
+    },
+    glsl="combined", requires=("cubic", "tail"), options={"form": "stable"}, kernel="combined",
+    tags=frozenset({"demo", "error_plots", "float16", "float16_monomial", "paper", "whole_lobe"}),
+    colours={"": "tab:blue", "monomial": "tab:cyan"},
+)

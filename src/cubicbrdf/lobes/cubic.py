@@ -30,13 +30,14 @@ Romanyuk et al. (2023), eqs. (1)-(7); see :mod:`cubicbrdf.coefficients`.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
-from ..coefficients import cubic_coefficients, cubic_stable_coefficients
+from ..coefficients import CubicStable, cubic_coefficients, cubic_stable_coefficients
 from ._forms import check_form
+from .model import LobeModel, shader_spec
 
 __all__ = ["cubic_lobe", "cubic_lobe_derivative"]
 
@@ -116,3 +117,29 @@ def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     form = check_form(form)
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
+
+
+class CubicMonomialShader(NamedTuple):
+    """The shader struct of the monomial cubic: a, b, c (d = 0 is left out)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+
+
+def _monomial_shader(n: Any, **_: Any) -> CubicMonomialShader:
+    a, b, c, _d = cubic_coefficients(n)
+    return CubicMonomialShader(a, b, c)
+
+
+MODEL = LobeModel(
+    "cubic", _value, _derivative, "cubic (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
+    shaders={
+        "stable": shader_spec("cubicbrdf_cubic", "CubicbrdfCubic", lambda n, **_: cubic_stable_coefficients(n),
+                              CubicStable, "cubicbrdf_cubic_from_n"),
+        "monomial": shader_spec("cubicbrdf_cubic_monomial", "CubicbrdfCubicMonomial", _monomial_shader,
+                                CubicMonomialShader),
+    },
+    glsl="cubic", options={"form": "stable"}, kernel="cubic",
+    tags=frozenset({"demo", "epicentre", "float16", "paper", "whole_lobe"}), colours={"": "tab:orange"},
+)

@@ -12,11 +12,12 @@ SIGGRAPH 1977.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .model import LobeModel, shader_spec
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
@@ -67,3 +68,22 @@ def exact_lobe_derivative(x: Any, n: Any) -> Any:
     """
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n)), scalar)
+
+
+class Exact(NamedTuple):
+    """The shader struct of ``exact``: the exponent itself."""
+
+    n: np.ndarray
+
+
+def exact_coefficients(n: Any, **_: Any) -> Exact:
+    """The host-side coefficients (float64)."""
+    return Exact(np.asarray(n, dtype=np.float64))
+
+
+MODEL = LobeModel(
+    "exact", _value, _derivative, "exact x^n", "Phong 1975 / Blinn 1977",
+    shaders={"": shader_spec("cubicbrdf_exact", "CubicbrdfExact", exact_coefficients, Exact, "cubicbrdf_exact_from_n")},
+    glsl="exact", kernel="exact", tags=frozenset({"demo", "float16", "reference"}),
+    colours={"": "black"},
+)

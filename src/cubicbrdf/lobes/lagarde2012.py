@@ -15,11 +15,12 @@ Fresnel", blog post, 2012.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .model import LobeModel, shader_spec
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
 
@@ -63,3 +64,23 @@ def sg_lobe_derivative(x: Any, n: Any) -> Any:
     """
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n)), scalar)
+
+
+class Sg(NamedTuple):
+    """The shader struct of ``sg``: k = n / ln 2, for exp2(k (x - 1)) = exp(-n (1 - x))."""
+
+    k: np.ndarray
+
+
+def sg_coefficients(n: Any, **_: Any) -> Sg:
+    """The host-side coefficients (float64)."""
+    return Sg(np.asarray(n, dtype=np.float64) / np.log(2.0))
+
+
+MODEL = LobeModel(
+    "sg", _value, _derivative, "spherical Gaussian", "Lagarde 2012",
+    shaders={"": shader_spec("cubicbrdf_sg", "CubicbrdfSg", sg_coefficients, Sg, "cubicbrdf_sg_from_n")},
+    glsl="sg", kernel="lagarde2012", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "tab:purple"},
+    exact_at_one=False,
+)

@@ -35,13 +35,14 @@ cos^k-of-scaled-angle substitutes used in real-time shading.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
+from .model import LobeModel, shader_spec
 
-__all__ = ["DEFAULT_K", "MAX_K", "POW_MAX_K", "power_k_lobe", "power_k_lobe_derivative"]
+__all__ = ["DEFAULT_K", "MAX_K", "MODELS", "POW_MAX_K", "PowerK", "power_k_coefficients", "power_k_lobe", "power_k_lobe_derivative"]
 
 DEFAULT_K = 4.0
 
@@ -52,6 +53,18 @@ MAX_K = 1e12
 """Largest k accepted (ValueError above it)."""
 
 
+class PowerK(NamedTuple):
+    r"""Coefficients of the power-k lobe: the angle's scale :math:`\sqrt{n/k}` and the power k."""
+
+    scale: np.ndarray
+    k: float
+
+
+def power_k_coefficients(n: Any, k: float = DEFAULT_K, **_: Any) -> PowerK:
+    """The host-side coefficients (float64), the one place sqrt(n / k) is computed."""
+    return PowerK(np.sqrt(np.asarray(n, dtype=np.float64) / k), float(k))
+
+
 def _work(x: np.ndarray, k: float) -> np.ndarray:
     """x in the dtype power-k is evaluated in: its own, or float32 for float16 with large k."""
     return x if k <= POW_MAX_K else x.astype(np.result_type(x.dtype, np.float32), copy=False)
@@ -59,7 +72,7 @@ def _work(x: np.ndarray, k: float) -> np.ndarray:
 
 def _angle_terms(x: np.ndarray, n: np.ndarray, k: float):
     theta = 2 * np.arcsin(np.sqrt((1 - x) * 0.5))
-    scale = to_dtype(np.sqrt(n / k), x.dtype)
+    scale = to_dtype(power_k_coefficients(n, k).scale, x.dtype)
     with np.errstate(over="ignore"):  # y -> inf only where it is far past the cut-off
         y = scale * theta
     beyond = y >= np.pi / 2  # NaN compares False, so NaN propagates
@@ -150,3 +163,21 @@ def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     k = _check_k(k)
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n, k)), scalar)
+
+
+def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str) -> LobeModel:
+    return LobeModel(
+        name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
+        shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
+        glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
+        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour},
+    )
+
+
+_PRESET_TAGS = frozenset({"epicentre", "whole_lobe", "float16", "error_plots", "demo"})
+MODELS = (
+    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "tab:olive"),
+    *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour)
+      for k, colour in ((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive"))),
+)
+"""power_k (option ``k``) and its presets power_k2, power_k4, power_k8."""

@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from ..coefficients import rational4_coefficients
+from .model import LobeModel, shader_spec
+from ..coefficients import Rational4, rational4_coefficients
 
 __all__ = ["rational4_lobe", "rational4_lobe_derivative"]
 
@@ -103,3 +104,13 @@ def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     """
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n)), scalar)
+
+
+MODEL = LobeModel(
+    "rational4", _value, _derivative, "rational4 x/P(t)^4", "cubicbrdf, docs/beyond.md",
+    shaders={"": shader_spec("cubicbrdf_rational4", "CubicbrdfRational4", lambda n, **_: rational4_coefficients(n),
+                             Rational4, "cubicbrdf_rational4_from_n")},
+    glsl="rational4", kernel="rational4",
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
+    colours={"": "tab:gray"},
+)

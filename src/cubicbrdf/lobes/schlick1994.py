@@ -14,11 +14,12 @@ C. Schlick, "A fast alternative to Phong's specular model", Graphics Gems IV,
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .model import LobeModel, shader_spec
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
 
@@ -74,3 +75,22 @@ def schlick_lobe_derivative(x: Any, n: Any) -> Any:
     """
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n)), scalar)
+
+
+class Schlick(NamedTuple):
+    """The shader struct of ``schlick``: n - 1 (the denominator is n - (n - 1) x)."""
+
+    nm1: np.ndarray
+
+
+def schlick_coefficients(n: Any, **_: Any) -> Schlick:
+    """The host-side coefficients (float64)."""
+    return Schlick(np.asarray(n, dtype=np.float64) - 1.0)
+
+
+MODEL = LobeModel(
+    "schlick", _value, _derivative, "Schlick 1994", "Schlick, Graphics Gems IV, 1994",
+    shaders={"": shader_spec("cubicbrdf_schlick", "CubicbrdfSchlick", schlick_coefficients, Schlick, "cubicbrdf_schlick_from_n")},
+    glsl="schlick", kernel="schlick1994", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "tab:red"},
+)

@@ -27,8 +27,9 @@ from typing import Any
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
-from ..coefficients import tail_coefficients, tail_stable_coefficients
+from ..coefficients import TailMonomial, TailStable, tail_coefficients, tail_stable_coefficients
 from ._forms import check_form
+from .model import LobeModel, shader_spec
 
 __all__ = ["tail_lobe", "tail_lobe_derivative"]
 
@@ -92,3 +93,16 @@ def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     form = check_form(form)
     xa, n, scalar = prepare(x, n)
     return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
+
+
+MODEL = LobeModel(
+    "tail", _value, _derivative, "rational tail (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
+    shaders={
+        "stable": shader_spec("cubicbrdf_tail", "CubicbrdfTail", lambda n, **_: tail_stable_coefficients(n),
+                              TailStable, "cubicbrdf_tail_from_n"),
+        "monomial": shader_spec("cubicbrdf_tail_monomial", "CubicbrdfTailMonomial", lambda n, **_: tail_coefficients(n),
+                                TailMonomial),
+    },
+    glsl="tail", options={"form": "stable"}, kernel="tail",
+    tags=frozenset({"demo", "float16", "paper", "tail"}), colours={"": "tab:green"},
+)

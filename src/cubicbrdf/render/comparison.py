@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from ..lobes import model_key, parse_model_name
 from .compare import compose_grid, difference_map, image_metrics, nice_ceiling
 from .context import GLUnavailableError
 from .limits import check_render_exponents
@@ -40,17 +41,14 @@ ModelSpec = tuple[str | None, Mapping[str, Any]]
 
 
 def model_label(model: str | None, options: Mapping[str, Any] | None = None) -> str:
-    """The label of a model in grids and metrics: the name, ``:form`` for a non-default form.
+    """The label of a model in grids and metrics: its one spelling (:func:`~cubicbrdf.lobes.model_key`).
 
     Examples
     --------
     >>> model_label("combined", {"form": "monomial"}), model_label("exact"), model_label(None)
     ('combined:monomial', 'exact', 'scene materials')
     """
-    if model is None:
-        return "scene materials"
-    options = options or {}
-    return model + (f":{options['form']}" if options.get("form", "stable") != "stable" else "")
+    return "scene materials" if model is None else model_key(model, options)
 
 
 def _spec(model: Any) -> ModelSpec:
@@ -59,8 +57,7 @@ def _spec(model: Any) -> ModelSpec:
     if isinstance(model, tuple):
         name, options = model
         return (None if name is None else str(name), dict(options))
-    name, _, form = str(model).partition(":")
-    return (name, {"form": form} if form else {})
+    return parse_model_name(model)
 
 
 class Backend:

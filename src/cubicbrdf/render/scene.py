@@ -49,7 +49,7 @@ import numpy as np
 
 from .._checks import as_exponent, check_choice
 from ..geometry import COSINES
-from ..lobes import get_model
+from ..lobes import parse_model_name, resolve_model
 from .meshes import Mesh, load_mesh_file, plane_mesh, teapot_mesh, torus_mesh
 from .limits import MAX_SIZE, check_size, estimate_frame_bytes  # noqa: F401 - re-exported
 from .tonemap import DEFAULT_TONEMAP, TONEMAPS, check_exposure
@@ -190,8 +190,9 @@ class Material:
     options: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        model = get_model(self.model)
-        model.resolve_options(dict(self.options))  # unknown options are errors, here already
+        name, named = parse_model_name(self.model, what="method")  # "combined:monomial" sets the form
+        model, _ = resolve_model(self.model, self.options)  # unknown options are errors, here already
+        options = {**dict(self.options), **named}
         n = as_exponent(self.n)
         if n.ndim:
             raise TypeError(f"material n must be a single number, got an array of shape {n.shape}")
@@ -203,7 +204,7 @@ class Material:
             set_(self, name, _number(getattr(self, name), name))
         set_(self, "diffuse_color", _colour(self.diffuse_color, "diffuse_color"))
         set_(self, "specular_color", _colour(self.specular_color, "specular_color"))
-        set_(self, "options", dict(self.options))
+        set_(self, "options", options)
 
     @property
     def label(self) -> str:

@@ -1,0 +1,309 @@
+r"""The model unit: :class:`LobeModel`, what one lobe model declares about itself, and the registry.
+
+A model's module (``lobes/<model>.py``) declares everything about it once, as
+``MODEL = LobeModel(...)`` (or ``MODELS = (...)`` for presets):
+
+- ``value``, ``derivative``: the numpy evaluators;
+- ``options`` and their checks, and ``fixed`` preset values;
+- ``shaders``: per ``form`` (``"stable"``, ``"monomial"``; ``""`` for a model
+  without forms) the GLSL function, its struct, and the host-side
+  coefficient function whose result is a typed record (a ``NamedTuple``)
+  with exactly the struct's fields, in its order;
+- ``glsl``: the GLSL file that defines them (a package file stem, or a path
+  for a model registered from outside), ``requires``: files it calls;
+- ``from_n``: the in-shader coefficient function of each form in that file;
+- ``kernel``: the compiled kernel (a module of :mod:`cubicbrdf.kernels`, or
+  an importable module, or None with ``kernel_reason``);
+- ``reference``, ``label``, ``colour``, and ``tags`` that say where it
+  belongs (:data:`TAGS`).
+
+Everything else (the lobe dispatcher, shader tables, the analysis' model
+sets, the plots, the demo table, the exports' ``all``, BRDF Explorer's model
+list, the tests' parametrisations) is derived from the registry.
+
+A model name with a form is written ``MODEL:FORM`` (``combined:monomial``)
+everywhere; :func:`parse_model_name` is the one parser.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from .._checks import check_choice, check_options
+from ._forms import FORMS, check_form
+
+__all__ = [
+    "TAGS",
+    "LobeModel",
+    "ShaderSpec",
+    "model_key",
+    "models_tagged",
+    "parse_model_name",
+    "register",
+    "registry",
+    "variants",
+]
+
+TAGS = {
+    "reference": "the exact lobe every other is measured against",
+    "paper": "the paper's own models (cubic, tail, combined)",
+    "epicentre": "its error is measured on the epicentre x^n >= 1/2",
+    "tail": "its error is measured in the tail bands",
+    "whole_lobe": "its error is measured over the whole lobe",
+    "float16": "it is evaluated in float16 by the analysis",
+    "float16_monomial": "its monomial form is evaluated in float16 by the analysis too",
+    "error_plots": "it is drawn in the error-against-n figures",
+    "demo": "it is a column of the demo table",
+    "recommended": "the model cubicbrdf recommends",
+}
+"""Tags a model may carry, and what each one means."""
+
+
+@dataclass(frozen=True)
+class ShaderSpec:
+    """One form of a model in shader code.
+
+    Attributes
+    ----------
+    function, struct : str
+        The GLSL function ``float function(float x, struct c)`` and its struct.
+    coefficients : callable
+        ``coefficients(n, **resolved_options)`` -> a NamedTuple whose fields
+        are the struct's fields, in float64 (host side, once per material).
+    from_n : str or None
+        The in-shader function ``struct from_n(float n[, float k])`` in the
+        model's GLSL file.
+    fields : tuple of str
+        The struct's fields (from the coefficient record).
+    """
+
+    function: str
+    struct: str
+    coefficients: Callable[..., Any]
+    fields: tuple[str, ...]
+    from_n: str | None = None
+
+
+@dataclass(frozen=True)
+class LobeModel:
+    """One lobe model: its evaluators, options, shader forms, kernel, references and tags.
+
+    Attributes
+    ----------
+    name : str
+        Method name as used by :func:`cubicbrdf.lobe`, the CLI and every tool.
+    value, derivative : callable
+        Evaluators ``(x, n, **options)`` on already validated input
+        (clamped ``x`` in its dtype, float64 ``n``).
+    label : str
+        Human-readable name for tables and figures.
+    reference : str
+        Where the model comes from.
+    options : mapping
+        Keyword options and their defaults; ``fixed`` holds preset values.
+    option_checks : mapping
+        Option name -> function returning the checked value (raises otherwise).
+    exact_at_one : bool
+        Whether n = 1 gives exactly x.
+    kernel : str or None
+        Module with the compiled value kernel (``_value(x, n, **options)``, x
+        unclamped): a name in :mod:`cubicbrdf.kernels` or a dotted module
+        path; None with ``kernel_reason`` saying why there is none.
+    shaders : mapping
+        Form -> :class:`ShaderSpec` (``""`` for a model without forms).
+    glsl : str
+        The GLSL file: a stem of this package's ``glsl/`` (``"combined"``) or a path.
+    requires : tuple of str
+        GLSL files whose functions this one calls.
+    tags : frozenset of str
+        Where the model belongs (:data:`TAGS`).
+    colours : mapping
+        Form -> its colour in every figure (``""`` or ``"stable"``: the model's own).
+    """
+
+    name: str
+    value: Callable[..., Any]
+    derivative: Callable[..., Any]
+    label: str
+    reference: str
+    shaders: Mapping[str, ShaderSpec]
+    glsl: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+    fixed: Mapping[str, Any] = field(default_factory=dict)
+    option_checks: Mapping[str, Callable[[Any], Any]] = field(default_factory=dict)
+    exact_at_one: bool = True
+    kernel: str | None = None
+    kernel_reason: str | None = None
+    requires: tuple[str, ...] = ()
+    tags: frozenset[str] = frozenset()
+    colours: Mapping[str, str] = field(default_factory=lambda: {"": "tab:gray"})
+
+    def __post_init__(self) -> None:
+        unknown = set(self.tags) - set(TAGS)
+        if unknown:
+            raise ValueError(f"model {self.name!r}: unknown tags {sorted(unknown)}; known: {sorted(TAGS)}")
+        if self.kernel is None and not self.kernel_reason:
+            raise ValueError(f"model {self.name!r}: no kernel and no kernel_reason saying why")
+        if not self.shaders:
+            raise ValueError(f"model {self.name!r} declares no shader function")
+        object.__setattr__(self, "tags", frozenset(self.tags))
+
+    @property
+    def forms(self) -> tuple[str, ...]:
+        """The forms it has (``("stable", "monomial")`` for the paper's pieces, else ``()``)."""
+        return tuple(f for f in self.shaders if f)
+
+    def colour(self, form: str = "") -> str:
+        """Its colour in figures, for ``form`` (the model's own colour when the form has none)."""
+        default = self.colours.get("", self.colours.get("stable", "tab:gray"))
+        return self.colours.get(form, default)
+
+    def resolve_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
+        """Check ``options`` against this model's and return the full set to pass on."""
+        check_options(f"method {self.name!r}", options, self.options)
+        resolved = {**self.options, **self.fixed, **options}
+        if "form" in resolved:
+            resolved["form"] = check_form(resolved["form"])
+        for name, check in self.option_checks.items():
+            if name in resolved:
+                resolved[name] = check(resolved[name])
+        return resolved
+
+    def shader(self, **options: Any) -> ShaderSpec:
+        """The :class:`ShaderSpec` of the form ``options`` select."""
+        resolved = self.resolve_options(options)
+        return self.shaders[resolved.get("form", "")]
+
+    def coefficients(self, n: Any, **options: Any) -> Any:
+        """The host-side coefficient record (the shader struct's fields) at exponent ``n``."""
+        resolved = self.resolve_options(options)
+        return self.shaders[resolved.get("form", "")].coefficients(n, **resolved)
+
+
+def shader_spec(function: str, struct: str, coefficients: Callable[..., Any], record: type,
+                from_n: str | None = None) -> ShaderSpec:
+    """A :class:`ShaderSpec` whose fields are those of the NamedTuple ``record``."""
+    return ShaderSpec(function, struct, coefficients, tuple(record._fields), from_n)
+
+
+# -- the registry --------------------------------------------------------------------------------------
+
+_REGISTRY: dict[str, LobeModel] = {}
+_VERSION = [0]
+
+
+def registry() -> Mapping[str, LobeModel]:
+    """A live read-only view of every registered model, in registration order."""
+    return _VIEW
+
+
+_VIEW: Mapping[str, LobeModel] = MappingProxyType(_REGISTRY)
+
+
+def register(model: LobeModel, *, replace: bool = False) -> LobeModel:
+    """Add ``model`` to the registry (``ValueError`` if the name is taken, unless ``replace``)."""
+    if not isinstance(model, LobeModel):
+        raise TypeError(f"model must be a LobeModel, got {type(model).__name__}")
+    if not model.name.isidentifier() or model.name != model.name.lower():
+        raise ValueError(f"model name must be a lower-case identifier, got {model.name!r}")
+    if model.name in _REGISTRY and not replace:
+        raise ValueError(f"a model named {model.name!r} is already registered")
+    _REGISTRY[model.name] = model
+    _VERSION[0] += 1
+    return model
+
+
+def unregister(name: str) -> None:
+    """Remove a model (for throw-away models in tests)."""
+    _REGISTRY.pop(name)
+    _VERSION[0] += 1
+
+
+def version() -> int:
+    """A counter that changes whenever the registry does (for derived tables' caches)."""
+    return _VERSION[0]
+
+
+def models_tagged(tag: str) -> tuple[str, ...]:
+    """Names of the registered models carrying ``tag``, in registration order.
+
+    Examples
+    --------
+    >>> models_tagged("recommended")
+    ('rational4',)
+    """
+    check_choice(tag, TAGS, what="tag")
+    return tuple(name for name, model in _REGISTRY.items() if tag in model.tags)
+
+
+def model_key(name: str, options: Mapping[str, Any] | None = None) -> str:
+    """The one spelling of a model and its form: ``"combined"`` or ``"combined:monomial"``.
+
+    Examples
+    --------
+    >>> model_key("combined", {"form": "monomial"}), model_key("combined", {"form": "stable"})
+    ('combined:monomial', 'combined')
+    """
+    form = (options or {}).get("form", "stable")
+    return name if form in ("stable", "") else f"{name}:{form}"
+
+
+_OLD_SPELLINGS = {f"{name}_{form}": (name, form) for name in ("cubic", "tail", "combined") for form in FORMS[1:]}
+
+
+def parse_model_name(text: Any, what: str = "model") -> tuple[str, dict[str, Any]]:
+    """``"combined:monomial"`` -> ``("combined", {"form": "monomial"})``: the one parser of model names.
+
+    The old spelling ``combined_monomial`` (analysis JSON keys and plot
+    labels before the model unit) is still read, with a ``DeprecationWarning``.
+
+    Examples
+    --------
+    >>> parse_model_name("combined:monomial")
+    ('combined', {'form': 'monomial'})
+    >>> parse_model_name("Exact")
+    ('exact', {})
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"{what} must be a model name (str), got {type(text).__name__}")
+    name, sep, form = text.partition(":")  # check_choice normalises (and shows the text as given)
+    old = name.strip().lower()
+    if old in _OLD_SPELLINGS and not sep:
+        warnings.warn(f"{what} {text!r}: the spelling 'name_form' is deprecated; write "
+                      f"{':'.join(_OLD_SPELLINGS[old])!r}", DeprecationWarning, stacklevel=2)
+        name, form, sep = *_OLD_SPELLINGS[old], ":"
+    if sep and not form:
+        raise ValueError(f"{what} {text!r} is not a model name (MODEL or MODEL:FORM)")
+    name = check_choice(name, _REGISTRY, what=what)
+    model = _REGISTRY[name]
+    options = {"form": form.strip()} if sep else {}
+    if sep and not model.forms:
+        raise ValueError(f"{what} {text!r}: model {name!r} has no forms")
+    model.resolve_options(options)
+    return name, options
+
+
+def variants(tag: str | None = None) -> tuple[str, ...]:
+    """Every registered model and form, spelled by :func:`model_key` (optionally only those with ``tag``).
+
+    Examples
+    --------
+    >>> [v for v in variants() if v.startswith("combined")]
+    ['combined', 'combined:monomial']
+    """
+    out = []
+    for name, model in _REGISTRY.items():
+        if tag is not None and tag not in model.tags:
+            continue
+        out.extend(model_key(name, {"form": form}) for form in (model.forms or ("",)))
+    return tuple(out)
+
+
+def resolve_path(glsl: str) -> Path | None:
+    """The path of a GLSL file named by a path (None for a package file stem)."""
+    return Path(glsl) if ("/" in glsl or glsl.endswith(".glsl")) else None
