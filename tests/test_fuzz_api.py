@@ -268,7 +268,8 @@ def test_shapes_that_do_not_broadcast_are_value_errors(a, b):
 @given(st.text(min_size=0, max_size=8))
 def test_unknown_method_backend_form_names_are_value_errors(name):
     norm = name.strip().lower().replace("-", "_")
-    if norm not in {m.lower() for m in METHODS}:
+    # "MODEL:FORM" is the variant spelling: test_model_names_parse_or_fail_naming_the_text covers colons
+    if norm not in {m.lower() for m in METHODS} and ":" not in name:
         _raises(ValueError, "unknown method", repr(name), lobe, 0.5, 25.0, name)
         _raises(ValueError, "unknown method", repr(name), lobe_derivative, 0.5, 25.0, name)
         _raises(ValueError, "unknown method", repr(name), cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25, name)
@@ -336,6 +337,51 @@ def test_every_public_name_is_fuzzed():
         "half_vector", "lobe", "lobe_derivative", "mirror_direction", "phong_cosine", "power_k_lobe",
         "rational4_coefficients", "rational4_lobe", "schlick_lobe", "sg_lobe", "shade", "split_gap",
         "split_point", "table_row", "tail_coefficients", "tail_lobe", "tail_stable_coefficients",
+        "models_tagged", "parse_model_name", "register_model", "shader_spec",
     }
     assert set(cubicbrdf.__all__) == covered  # a new public name needs a property here
     assert cubicbrdf.RECOMMENDED_METHOD in LOBE_METHODS
+
+
+@FEW
+@given(st.one_of(st.text(max_size=20), st.sampled_from(["combined:monomial", "Exact", "cubic:stable", "tail:",
+                                                        ":monomial", "rational4:monomial"])))
+def test_model_names_parse_or_fail_naming_the_text(text):
+
+    try:
+        name, options = cubicbrdf.parse_model_name(text)
+    except ValueError as exc:
+        assert "model" in str(exc) or "method" in str(exc) or "form" in str(exc)
+        return
+    assert name in LOBE_METHODS and set(options) <= {"form"}
+    cubicbrdf.lobe(0.5, 25, text)  # and lobe takes the same text
+
+
+@FEW
+@given(st.text(max_size=12))
+def test_tags_are_checked(tag):
+    from cubicbrdf.lobes.model import TAGS
+
+    if tag.strip().lower() in TAGS:
+        assert set(cubicbrdf.models_tagged(tag)) <= set(LOBE_METHODS)
+    else:
+        with pytest.raises(ValueError, match="unknown tag"):
+            cubicbrdf.models_tagged(tag)
+
+
+@FEW
+@given(st.one_of(st.integers(), st.none(), st.text(max_size=8), st.floats()))
+def test_register_model_refuses_what_is_not_a_model(source):
+    with pytest.raises((TypeError, ValueError)):
+        cubicbrdf.register_model(source)
+
+
+def test_shader_spec_fields_come_from_the_record():
+    from typing import NamedTuple
+
+    class Rec(NamedTuple):
+        a: float
+        b: float
+
+    spec = cubicbrdf.shader_spec("f", "S", lambda n, **_: Rec(n, n), Rec)
+    assert spec.fields == ("a", "b") and spec.from_n is None

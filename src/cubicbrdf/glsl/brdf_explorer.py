@@ -86,7 +86,9 @@ def _needed_from_n(calls: list[str]) -> str:
         wanted.append(name)
 
     for call in calls:
-        visit(call.split("(")[0])
+        name = call.split("(")[0]
+        if name in blocks:  # a model registered from outside has its from_n in its own GLSL file
+            visit(name)
     return "\n\n".join(blocks[name] for name in wanted)
 
 

@@ -1,0 +1,227 @@
+"""The model unit: every registered model has every artefact, and a model from outside the package works everywhere.
+
+Later issues (per-pixel exponents, the explorer, physically based, CUDA, new
+models) each add an artefact per model: this walk is where they add it.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import textwrap
+import warnings
+
+import numpy as np
+import pytest
+
+import cubicbrdf
+from _reference import mp_reference
+from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_uniforms
+from cubicbrdf.lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name, variants
+from cubicbrdf.lobes.model import TAGS, unregister
+
+BUILT_IN = tuple(LOBE_METHODS)
+
+
+@pytest.mark.parametrize("name", BUILT_IN)
+def test_every_model_has_every_artefact(name):
+    model = LOBE_METHODS[name]
+    # a kernel, or a stated reason
+    assert model.kernel is not None or model.kernel_reason
+    if model.kernel is not None:
+        from cubicbrdf import kernels
+
+        assert hasattr(kernels.load(model.kernel), "_value")
+    source = glsl_source(model.glsl)
+    for form, spec in model.shaders.items():
+        key = model_key(name, {"form": form})
+        # the shader struct has exactly the coefficient record's fields, in order
+        struct = re.search(rf"^struct {spec.struct} \{{(.*?)^\}};", source, re.M | re.S)
+        assert struct, (key, spec.struct)
+        assert tuple(re.findall(r"^\s*float (\w+);", struct.group(1), re.M)) == spec.fields
+        assert re.search(rf"^float {spec.function}\(float x, {spec.struct} \w+\)", source, re.M), key
+        assert set(operation_counts(name, **({"form": form} if form else {}))) >= {"add", "mul", "fma"}
+        record = model.coefficients(25.0, **({"form": form} if form else {}))
+        assert record._fields == spec.fields and all(np.isfinite(v) for v in record)
+        assert list(shader_uniforms(name, 25.0, **({"form": form} if form else {}))) == list(spec.fields)
+        assert SHADER_LOBES[key].function == spec.function
+    # an in-shader from_n for the default form (BRDF Explorer, per-pixel exponents)
+    from_n = model.shader().from_n
+    assert from_n and re.search(rf"\b{from_n}\(float n", glsl_source("from_n") + source)
+    # an independent oracle (tests/_reference.py) agrees with the numpy model
+    for x in (0.5, 0.97):
+        assert float(mp_reference(name, x, 25.0, k=model.options.get("k", 4))) == pytest.approx(
+            float(cubicbrdf.lobe(x, 25.0, name)), rel=1e-9, abs=1e-12)
+    # where it belongs: the analysis and the demo table (a family with a free option is shown by its presets)
+    assert model.tags <= set(TAGS)
+    if not (set(model.options) - {"form"}):
+        assert model.tags & {"reference", "epicentre", "tail", "whole_lobe"}, name
+        assert "demo" in model.tags, name
+    assert model.colour().startswith(("tab:", "black"))
+
+
+def test_derived_tables_follow_the_registry():
+    from cubicbrdf import analysis
+    from cubicbrdf.glsl.brdf_explorer import brdf_explorer_models
+
+    assert set(SHADER_LOBES) == set(variants())
+    assert brdf_explorer_models() == BUILT_IN
+    assert analysis.EPICENTRE_MODELS == models_tagged("epicentre")
+    assert "combined:monomial" in analysis.FLOAT16_MODELS
+    assert cubicbrdf.RECOMMENDED_METHOD == models_tagged("recommended")[0] == "rational4"
+
+
+def test_one_spelling_of_a_variant_everywhere():
+    from cubicbrdf.analysis import float16_errors
+    from cubicbrdf.render.scene import Material
+
+    assert parse_model_name("combined:monomial") == ("combined", {"form": "monomial"})
+    assert float(cubicbrdf.lobe(0.9, 25, "combined:monomial")) == float(cubicbrdf.lobe(0.9, 25, "combined", form="monomial"))
+    assert Material(model="combined:monomial").label == "combined:monomial"
+    assert shader_uniforms("combined:monomial", 25.0) == shader_uniforms("combined", 25.0, form="monomial")
+    with pytest.raises(ValueError, match="contradicts"):
+        cubicbrdf.lobe(0.9, 25, "combined:monomial", form="stable")
+    with pytest.raises(ValueError, match="has no forms"):
+        cubicbrdf.lobe(0.9, 25, "exact:monomial")
+    # the old spelling of the analysis JSON keys and plot labels is still read, with a warning
+    with pytest.warns(DeprecationWarning, match="write 'combined:monomial'"):
+        got = float16_errors([100.0], models=["combined_monomial"])
+    assert list(got) == ["combined:monomial"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        float16_errors([100.0], models=["combined:monomial"])
+
+
+# -- a model from outside the package, with no other edit -------------------------------------------------
+
+MODEL_PY = '''
+"""x^n written as exp2(n log2 x): a throw-away model for the registry test."""
+from typing import NamedTuple
+
+import numpy as np
+
+from cubicbrdf.kernels._common import JIT, at, clamp, launch
+from cubicbrdf.lobes import LobeModel, shader_spec
+from numba import njit, prange
+
+
+class Mypow(NamedTuple):
+    n: np.ndarray
+
+
+def coefficients(n, **_):
+    return Mypow(np.asarray(n, dtype=np.float64))
+
+
+def value(x, n):
+    with np.errstate(divide="ignore"):
+        return np.where(x > 0, np.exp2(n * np.log2(x)), 0).astype(x.dtype)
+
+
+def derivative(x, n):
+    return (n * np.power(x, n - 1)).astype(x.dtype)
+
+
+@njit(**JIT)
+def kernel(x, out, serial, n):
+    for i in prange(x.size):
+        v = clamp(x[i])
+        out[i] = np.exp2(at(n, i) * np.log2(v)) if v > 0 else v * 0
+
+
+def _value(x, n):
+    return launch(x, n, kernel, (n,))
+
+
+MODEL = LobeModel(
+    "mypow", value, derivative, "x^n via exp2", "the registry test",
+    shaders={"": shader_spec("mypow_lobe", "MypowLobe", coefficients, Mypow, "mypow_from_n")},
+    glsl="GLSL_PATH", kernel="mypow", tags={"whole_lobe", "demo"}, colours={"": "tab:cyan"},
+)
+'''
+
+MODEL_GLSL = '''
+// x^n as exp2(n log2 x), for the registry test.
+struct MypowLobe {
+    float n;
+};
+
+// ops: add=0 mul=1 fma=0 div=0 rcp=0 transcendental=2 compare=1 select=1 (+ clamp)
+float mypow_lobe(float x, MypowLobe c) {
+    x = clamp(x, 0.0, 1.0);
+    return x > 0.0 ? exp2(c.n * log2(x)) : 0.0;
+}
+
+MypowLobe mypow_from_n(float n) {
+    MypowLobe c;
+    c.n = n;
+    return c;
+}
+'''
+
+
+@pytest.fixture
+def mypow(tmp_path):
+    glsl = tmp_path / "mypow.glsl"
+    glsl.write_text(textwrap.dedent(MODEL_GLSL))
+    py = tmp_path / "mypow.py"
+    py.write_text(MODEL_PY.replace("GLSL_PATH", str(glsl)))
+    (model,) = cubicbrdf.register_model(py)
+    yield model
+    unregister("mypow")
+    import sys
+
+    sys.modules.pop("mypow", None)
+
+
+def test_a_model_from_outside_works_everywhere(mypow, tmp_path, tool, gl_context):
+    from cubicbrdf.analysis import whole_lobe_errors
+    from cubicbrdf.glsl.export import export_source
+    from cubicbrdf.render.gl import Renderer
+    from cubicbrdf.render.scene import builtin_scene
+
+    x = np.linspace(0, 1, 1 << 17, dtype=np.float32)
+    # evaluated by lobe, on numpy and on its compiled kernel
+    expected = cubicbrdf.lobe(x, 25.0, "exact")
+    np.testing.assert_allclose(cubicbrdf.lobe(x, 25.0, "mypow", backend="numpy"), expected, atol=2e-6)
+    np.testing.assert_allclose(cubicbrdf.lobe(x, 25.0, "mypow", backend="numba"), expected, atol=2e-6)
+    # exported and compiled by glslangValidator (a fragment shader that calls it)
+    library = export_source("mypow", "glsl")
+    assert "float mypow_lobe(float x, MypowLobe c)" in library and "mypow" in library_source(["mypow"])
+    frag = tmp_path / "use.frag"
+    frag.write_text("#version 330 core\n" + library + "\nuniform MypowLobe u;\nout vec4 o;\n"
+                    "void main() { o = vec4(mypow_lobe(0.5, cubicbrdf_load_mypow_lobe(u))); }\n")
+    res = subprocess.run([tool("glslangValidator"), str(frag)], capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+    # in the analysis, by its tag
+    errors = whole_lobe_errors([5.0, 25.0])
+    assert "mypow" in errors and float(np.nanmax(errors["mypow"].value)) < 1e-6
+    # rendered like exact
+    scene = builtin_scene("spheres")
+    with Renderer(gl_context, samples=1) as r:
+        mine = r.render(scene.with_overrides("mypow", 25.0), 48, 32).linear
+        ref = r.render(scene.with_overrides("exact", 25.0), 48, 32).linear
+    assert float(np.abs(mine - ref).max()) < 1e-4
+    # and it is in the demo table and BRDF Explorer's model list
+    from cubicbrdf.cli.core import _demo_table
+    from cubicbrdf.glsl.brdf_explorer import brdf_explorer_models, brdf_file
+
+    assert "mypow" in _demo_table().splitlines()[0]
+    assert "mypow" in brdf_explorer_models() and "mypow_lobe(x, mypow_from_n(n))" in brdf_file("mypow")
+
+
+def test_register_model_refuses_bad_models(tmp_path):
+    from dataclasses import replace
+
+    with pytest.raises(ValueError, match="already registered"):
+        cubicbrdf.register_model(LOBE_METHODS["exact"])
+    with pytest.raises(ValueError, match="unknown tags"):
+        replace(LOBE_METHODS["exact"], name="x2", tags={"shiny"})
+    with pytest.raises(ValueError, match="kernel_reason"):
+        replace(LOBE_METHODS["exact"], name="x2", kernel=None)
+    empty = tmp_path / "empty.py"
+    empty.write_text("x = 1\n")
+    with pytest.raises(ValueError, match="declares neither MODEL nor MODELS"):
+        cubicbrdf.register_model(empty)
+    with pytest.raises(ValueError, match="a LobeModel or a .py file"):
+        cubicbrdf.register_model(tmp_path / "missing.py")
