@@ -347,7 +347,6 @@ def test_every_public_name_is_fuzzed():
 @given(st.one_of(st.text(max_size=20), st.sampled_from(["combined:monomial", "Exact", "cubic:stable", "tail:",
                                                         ":monomial", "rational4:monomial"])))
 def test_model_names_parse_or_fail_naming_the_text(text):
-
     try:
         name, options = cubicbrdf.parse_model_name(text)
     except ValueError as exc:
