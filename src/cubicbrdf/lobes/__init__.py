@@ -21,8 +21,10 @@ evaluators here or (``backend=``) to the compiled kernels of
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import math
+import pkgutil
 import os
 import sys
 from collections.abc import Mapping
@@ -44,7 +46,6 @@ from .._checks import (
     prepare,
     zero_outside,
 )
-from . import combined, cubic, exact, lagarde2012, power_k, rational4, schlick1994, tail
 from ._forms import check_form
 from .model import LobeModel, ShaderSpec, model_key, models_tagged, parse_model_name, register, registry, shader_spec, variants
 from .combined import combined_lobe, combined_lobe_derivative
@@ -89,9 +90,20 @@ __all__ = [
 ]
 
 
-for _module in (exact, schlick1994, power_k, lagarde2012, cubic, tail, combined, rational4):
-    for _model in getattr(_module, "MODELS", None) or (_module.MODEL,):
-        register(_model)
+def _package_models() -> list[LobeModel]:
+    """Every ``MODEL`` / ``MODELS`` declared by a module of this package, by ``order``: adding a model
+    module is all it takes to register it."""
+    found = []
+    for info in pkgutil.iter_modules(__path__):
+        if info.name.startswith("_") or info.name == "model":
+            continue
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        found.extend(getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ()))
+    return sorted(found, key=lambda m: (m.order, m.name))
+
+
+for _model in _package_models():
+    register(_model)
 
 LOBE_METHODS: Mapping[str, LobeModel] = registry()
 """Every registered lobe model by name (a live read-only view of the registry, :mod:`.model`)."""

@@ -136,4 +136,5 @@ MODEL = LobeModel(
     glsl="combined", requires=("cubic", "tail"), options={"form": "stable"}, kernel="combined",
     tags=frozenset({"demo", "error_plots", "float16", "float16_monomial", "paper", "whole_lobe"}),
     colours={"": "tab:blue", "monomial": "tab:cyan"},
+    order=60,
 )

@@ -142,4 +142,5 @@ MODEL = LobeModel(
     },
     glsl="cubic", options={"form": "stable"}, kernel="cubic",
     tags=frozenset({"demo", "epicentre", "float16", "paper", "whole_lobe"}), colours={"": "tab:orange"},
+    order=40,
 )

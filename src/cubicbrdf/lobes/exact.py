@@ -86,4 +86,5 @@ MODEL = LobeModel(
     shaders={"": shader_spec("cubicbrdf_exact", "CubicbrdfExact", exact_coefficients, Exact, "cubicbrdf_exact_from_n")},
     glsl="exact", kernel="exact", tags=frozenset({"demo", "float16", "reference"}),
     colours={"": "black"},
+    order=0,
 )

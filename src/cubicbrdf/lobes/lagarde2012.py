@@ -83,4 +83,5 @@ MODEL = LobeModel(
     glsl="sg", kernel="lagarde2012", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:purple"},
     exact_at_one=False,
+    order=30,
 )

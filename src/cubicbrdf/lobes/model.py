@@ -124,6 +124,9 @@ class LobeModel:
         Where the model belongs (:data:`TAGS`).
     colours : mapping
         Form -> its colour in every figure (``""`` or ``"stable"``: the model's own).
+    order : float
+        Its place in the registry (and so in tables, menus and figures); the
+        package's own modules are discovered and registered in this order.
     """
 
     name: str
@@ -142,6 +145,7 @@ class LobeModel:
     requires: tuple[str, ...] = ()
     tags: frozenset[str] = frozenset()
     colours: Mapping[str, str] = field(default_factory=lambda: {"": "tab:gray"})
+    order: float = 100.0
 
     def __post_init__(self) -> None:
         unknown = set(self.tags) - set(TAGS)

@@ -165,19 +165,19 @@ def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     return finish(zero_outside(x, _derivative(xa, n, k)), scalar)
 
 
-def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str) -> LobeModel:
+def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str, order: float) -> LobeModel:
     return LobeModel(
         name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
         shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
         glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
-        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour},
+        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour}, order=order,
     )
 
 
 _PRESET_TAGS = frozenset({"epicentre", "whole_lobe", "float16", "error_plots", "demo"})
 MODELS = (
-    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "tab:olive"),
-    *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour)
-      for k, colour in ((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive"))),
+    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "tab:olive", 20),
+    *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour, 20 + i)
+      for i, (k, colour) in enumerate(((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive")), start=1)),
 )
 """power_k (option ``k``) and its presets power_k2, power_k4, power_k8."""

@@ -113,4 +113,5 @@ MODEL = LobeModel(
     glsl="rational4", kernel="rational4",
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
     colours={"": "tab:gray"},
+    order=70,
 )

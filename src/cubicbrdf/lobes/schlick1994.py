@@ -93,4 +93,5 @@ MODEL = LobeModel(
     shaders={"": shader_spec("cubicbrdf_schlick", "CubicbrdfSchlick", schlick_coefficients, Schlick, "cubicbrdf_schlick_from_n")},
     glsl="schlick", kernel="schlick1994", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:red"},
+    order=10,
 )

@@ -105,4 +105,5 @@ MODEL = LobeModel(
     },
     glsl="tail", options={"form": "stable"}, kernel="tail",
     tags=frozenset({"demo", "float16", "paper", "tail"}), colours={"": "tab:green"},
+    order=50,
 )
