@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 import mpmath
+import numpy as np
 
 mpmath.mp.dps = 50
 
@@ -65,3 +68,46 @@ def mp_reference(method, x, n, k=4):
     if method == "combined":
         return cubic if x >= q else tail
     raise KeyError(method)
+
+
+def np_paper_cubic(x, n):
+    """The paper's a x^3 + b x^2 + c x with a, b as printed (PAPER.md), float64 (fine for small n)."""
+    q = 0.5 ** (1.0 / n)
+    den = 2 * q**2 * (q - 1) ** 2
+    a = (n * q - n + 2 * q**2 - 2 * q + 1) / den
+    b = -(n * q**2 - n + 4 * q**3 - 3 * q**2 + 1) / den
+    c = 1 - a - b
+    return ((a * x + b) * x + c) * x, (a, b, c)
+
+
+def np_reference(model, x, n):
+    """Each model's published formula, vectorised in float64 (for brute-force checks over many points);
+    by name on purpose: a registered model without a formula here fails loudly, below."""
+    x = np.asarray(x, dtype=np.float64)
+    q = 0.5 ** (1.0 / n)
+    if model == "exact":
+        return x**n
+    if model == "schlick":
+        return x / (n - n * x + x)
+    if model == "sg":
+        return np.exp(-n * (1 - x))
+    if model == "rational4":
+        from cubicbrdf.coefficients import RATIONAL4_POLYNOMIALS
+
+        s = 1 - q
+        a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in RATIONAL4_POLYNOMIALS)
+        t = (1 - x) / s
+        return x / (1 + a * t + b * t**2 + c * t**3) ** 4
+    if model.startswith("power_k"):
+        k = float(model[7:])
+        y = math.sqrt(n / k) * np.arccos(x)
+        return np.where(y < np.pi / 2, np.cos(np.minimum(y, np.pi / 2)) ** k, 0.0)
+    tail = x / (2 * n * q - (2 * n - 2) * x)
+    if model == "tail":
+        return tail
+    cubic = np_paper_cubic(x, n)[0]
+    if model == "cubic":
+        return cubic
+    if model == "combined":
+        return np.where(x >= q, cubic, tail)
+    raise KeyError(f"no independent reference for model {model!r}: write its formula in tests/_reference.py np_reference()")

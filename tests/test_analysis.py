@@ -38,47 +38,9 @@ DENSE = 200_001
 
 
 # ----------------------------------------------------------------------------- independent formulas
-def _paper_cubic(x, n):
-    """The paper's a x^3 + b x^2 + c x with a, b as printed (PAPER.md), float64 (fine for small n)."""
-    q = 0.5 ** (1.0 / n)
-    den = 2 * q**2 * (q - 1) ** 2
-    a = (n * q - n + 2 * q**2 - 2 * q + 1) / den
-    b = -(n * q**2 - n + 4 * q**3 - 3 * q**2 + 1) / den
-    c = 1 - a - b
-    return ((a * x + b) * x + c) * x, (a, b, c)
-
-
-def reference(model, x, n):
-    """An independent formula per model, by name on purpose (the analysis' model sets come from
-    the registry's tags; a model tagged there without a formula here fails loudly, below)."""
-    x = np.asarray(x, dtype=np.float64)
-    q = 0.5 ** (1.0 / n)
-    if model == "exact":
-        return x**n
-    if model == "schlick":
-        return x / (n - n * x + x)
-    if model == "sg":
-        return np.exp(-n * (1 - x))
-    if model == "rational4":
-        from cubicbrdf.coefficients import RATIONAL4_POLYNOMIALS
-
-        s = 1 - q
-        a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in RATIONAL4_POLYNOMIALS)
-        t = (1 - x) / s
-        return x / (1 + a * t + b * t**2 + c * t**3) ** 4
-    if model.startswith("power_k"):
-        k = float(model[7:])
-        y = math.sqrt(n / k) * np.arccos(x)
-        return np.where(y < np.pi / 2, np.cos(np.minimum(y, np.pi / 2)) ** k, 0.0)
-    tail = x / (2 * n * q - (2 * n - 2) * x)
-    if model == "tail":
-        return tail
-    cubic = _paper_cubic(x, n)[0]
-    if model == "cubic":
-        return cubic
-    if model == "combined":
-        return np.where(x >= q, cubic, tail)
-    raise KeyError(f"no independent reference for model {model!r}: write its formula in reference()")
+# The float64 oracle lives with the 50-digit one in tests/_reference.py: a new model adds both there.
+from _reference import np_paper_cubic as _paper_cubic  # noqa: E402
+from _reference import np_reference as reference  # noqa: E402
 
 
 def brute_max(values, x):

@@ -146,8 +146,10 @@ def test_numpy_and_numba_backends_agree(x, n, mo):
 @given(arrays(np.float64, st.integers(1, 6), elements=st.floats(0, 1)), st.sampled_from(METHODS))
 def test_model_functions_match_the_dispatcher(x, method):
     fn = MODEL_FUNCTIONS.get(method)
-    if fn is None:  # presets of power_k
+    if fn is None and "k" in LOBE_METHODS[method].fixed:  # presets of power_k
         fn = lambda x, n: cubicbrdf.power_k_lobe(x, n, k=LOBE_METHODS[method].fixed["k"])  # noqa: E731
+    if fn is None:  # a model without a public function of its own
+        return
     with STRICT:
         np.testing.assert_array_equal(fn(x, 25.0), lobe(x, 25.0, method, backend="numpy"))
 

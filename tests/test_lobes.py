@@ -20,7 +20,8 @@ from cubicbrdf.lobes import combined_lobe, cubic_lobe, power_k_lobe, tail_lobe
 ALL = sorted(LOBE_METHODS)
 VARIANTS = variant_params()  # every form of every model (the paper's monomial forms too)
 # The per-model public functions (cubic_lobe, ...): every model but the presets (power_k8 = power_k, k=8).
-MODEL_FUNCTIONS = model_names(lambda model: not model.fixed)
+# the models with public per-model functions (combined_lobe, ...): optional for a new model
+MODEL_FUNCTIONS = model_names(lambda model: not model.fixed and hasattr(cubicbrdf.lobes, f"{model.name}_lobe"))
 
 
 # ---------------------------------------------------------------- reference values

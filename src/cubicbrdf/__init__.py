@@ -27,8 +27,8 @@ Examples
 >>> import cubicbrdf
 >>> float(cubicbrdf.lobe(1.0, 25))
 1.0
->>> sorted(cubicbrdf.LOBE_METHODS)[:3]
-['combined', 'cubic', 'exact']
+>>> {"exact", "combined", "rational4"} <= set(cubicbrdf.LOBE_METHODS)
+True
 """
 
 from __future__ import annotations
