@@ -100,6 +100,11 @@ _RC = {"svg.fonttype": "none", "svg.hashsalt": "cubicbrdf"}
 FigureAxes = tuple[Figure, Any]
 
 
+def _emphasised() -> set[str]:
+    """Models drawn with a wide line: the reference, the paper's combined lobe (lobe's default), the recommended."""
+    return {*models_tagged("reference"), *models_tagged("recommended"), "combined"}
+
+
 def _label(model: str) -> str:
     name, options = parse_model_name(model)
     form = options.get("form", "stable")
@@ -636,7 +641,7 @@ def plot_frame_times(bench: dict, filename: Any = None) -> FigureAxes:
     for model, row in bench["frame"].items():
         lights = sorted(row, key=float)
         ax.plot([float(k) for k in lights], [row[k] for k in lights], marker="o", label=_label(model),
-                color=COLOURS.get(model), linewidth=2.5 if model in ("exact", "combined", "rational4") else 1.0)
+                color=COLOURS.get(model), linewidth=2.5 if model in _emphasised() else 1.0)
     ax.set_xscale("log")
     size = bench.get("frame_size", ["?", "?"])
     _finish(ax, f"Default scene, {size[0]}x{size[1]}, 4x MSAA (lower is better)", "lights in the scene (log)",

@@ -30,7 +30,7 @@ import numpy as np
 
 from .._checks import check_choice, normalise_name
 from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
-from ..lobes import get_model
+from ..lobes import get_model, models_tagged
 from . import SHADER_LOBES, glsl_source, library_source, shader_lobe, struct_piece
 from .translate import to_dialect
 
@@ -41,7 +41,7 @@ EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "json", "brdf-explorer")
 ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
 """Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
 TABLE_N_MAX = 256
-_TABLE_FIELDS = {SHADER_LOBES[k].struct: SHADER_LOBES[k].fields for k in ("cubic", "tail", "combined")}
+_TABLE_FIELDS = {SHADER_LOBES[k].struct: SHADER_LOBES[k].fields for k in models_tagged("paper")}
 """The tabulated structs and their fields (the stable pieces' own)."""
 
 

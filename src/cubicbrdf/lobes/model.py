@@ -35,7 +35,7 @@ from types import MappingProxyType
 from typing import Any
 
 from .._checks import check_choice, check_options
-from ._forms import FORMS, check_form
+from ._forms import check_form
 
 __all__ = [
     "TAGS",
@@ -257,7 +257,13 @@ def model_key(name: str, options: Mapping[str, Any] | None = None) -> str:
     return name if form in ("stable", "") else f"{name}:{form}"
 
 
-_OLD_SPELLINGS = {f"{name}_{form}": (name, form) for name in ("cubic", "tail", "combined") for form in FORMS[1:]}
+def _old_spelling(name: str) -> tuple[str, str] | None:
+    """``combined_monomial`` -> ``("combined", "monomial")``: the spelling before the model unit."""
+    base, _, form = name.rpartition("_")
+    model = _REGISTRY.get(base)
+    if name in _REGISTRY or model is None or form not in model.forms or form == "stable":
+        return None
+    return base, form
 
 
 def parse_model_name(text: Any, what: str = "model") -> tuple[str, dict[str, Any]]:
@@ -276,11 +282,11 @@ def parse_model_name(text: Any, what: str = "model") -> tuple[str, dict[str, Any
     if not isinstance(text, str):
         raise TypeError(f"{what} must be a model name (str), got {type(text).__name__}")
     name, sep, form = text.partition(":")  # check_choice normalises (and shows the text as given)
-    old = name.strip().lower()
-    if old in _OLD_SPELLINGS and not sep:
+    old = None if sep else _old_spelling(name.strip().lower())
+    if old is not None:
         warnings.warn(f"{what} {text!r}: the spelling 'name_form' is deprecated; write "
-                      f"{':'.join(_OLD_SPELLINGS[old])!r}", DeprecationWarning, stacklevel=2)
-        name, form, sep = *_OLD_SPELLINGS[old], ":"
+                      f"{':'.join(old)!r}", DeprecationWarning, stacklevel=2)
+        name, form, sep = *old, ":"
     if sep and not form:
         raise ValueError(f"{what} {text!r} is not a model name (MODEL or MODEL:FORM)")
     name = check_choice(name, _REGISTRY, what=what)
