@@ -87,6 +87,7 @@ CASES = [
     (["bench", "--size", "1e3"], 2, ["--size", "'1e3'"]),
     (["bench", "--size", str(2**29)], 2, ["--size", str(2**29)]),
     (["bench", "--only", "gpu"], 2, ["--only", "'gpu'"]),
+    (["bench", "--models", "combined,phong"], 2, ["--models", "'phong'"]),
     (["bench", "--only", "cpu", "--json", "{d}"], 2, ["--json", "is a directory"]),
     (["bench", "--only", "cpu", "--json", "{d}/missing/b.json"], 2, ["--json", "does not exist"]),
     # render: numbers and sizes

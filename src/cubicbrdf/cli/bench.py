@@ -79,6 +79,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     unknown = [p for p in parts if p not in PARTS]
     if unknown:
         raise UsageError(f"cubicbrdf bench: --only takes {', '.join(PARTS)}, got {', '.join(map(repr, unknown))}")
+    if args.models is not None:
+        args.models = _models(args.models)
     with Outputs("cubicbrdf bench") as out:
         target = out.reserve(args.json, "--json") if args.json else None  # checked before the long run
         doc = _run_parts(parts, args)
@@ -97,6 +99,10 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
     from ..bench import BenchConfig, bench_cpu, bench_frame, bench_gl, frame_cosines, machine_info
 
     config = BenchConfig.quick(args.size) if args.quick else BenchConfig(size=args.size or 2**22)
+    if args.models is not None:
+        from dataclasses import replace
+
+        config = replace(config, methods=args.models)
     doc: dict[str, Any] = {}
     renderer = None
     if parts:
@@ -143,6 +149,18 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
     return doc
 
 
+def _models(text: str) -> tuple[str, ...]:
+    """``--models exact,combined``: registered model names (``exact`` first: every ratio is to pow)."""
+    from ..lobes import LOBE_METHODS
+
+    names = [name.strip() for name in text.split(",")]
+    unknown = [name for name in names if name not in LOBE_METHODS]
+    if unknown or not names:
+        raise UsageError(f"cubicbrdf bench: --models takes names of {', '.join(LOBE_METHODS)}, "
+                         f"got {', '.join(map(repr, unknown)) or repr(text)}")
+    return tuple(dict.fromkeys(["exact", *names]))
+
+
 def _size(text: str) -> int:
     try:
         value = int(text)
@@ -160,4 +178,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--size", type=_size, default=None, help="float32 values for the cpu part (default 2**22; quick 2**20)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the results as JSON")
     p.add_argument("--only", default=None, metavar="PARTS", help=f"comma-separated subset of {', '.join(PARTS)}")
+    p.add_argument("--models", default=None, metavar="M1,M2,...",
+                   help="lobe models to measure (default: every registered model; exact, the pow yardstick, always)")
     p.set_defaults(func=_cmd_bench)
