@@ -182,7 +182,8 @@ def test_every_shader_that_shades_includes_the_one_illumination_source():
         for sphere in (False, True):
             src = _fragment_source(key, sphere)
             assert glsl in src and "$" not in src
-            assert f"cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, {SHADER_LOBES[key].function}(x, lobe))" in src
+            assert f"float f = {SHADER_LOBES[key].function}(x, lobe);" in src
+            assert "cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, f)" in src
             assert f"{SHADER_LOBES[key].load}(u_lobe)" in src  # coefficients loaded once, before the light loop
     for dialect in ILLUMINATION_DIALECTS:
         for cosine in ("blinn", "phong"):

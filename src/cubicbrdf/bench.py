@@ -191,7 +191,7 @@ def _paired_times(draws: dict[str, Callable[[], None]], reps: int, warmup: int =
     return {name: np.asarray(t) for name, t in times.items()}
 
 
-def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "uniform")) -> dict[str, Any]:
+def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "uniform", "early_out")) -> dict[str, Any]:
     """Marginal cost (ms per frame) of each lobe in the ALU-bound light-loop shader.
 
     For each model the baseline and the lobe's variants are timed in
@@ -251,6 +251,10 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
             if "uniform" in variants:
                 draws["uniform_marginal_ms"] = drawer(_gl_source(library_source([sl.key]), decl, "",
                                                                  f"{sl.function}(x, u_lobe)", lights), uniforms)
+            if "early_out" in variants and sl.support:  # skip the lobe below its support
+                draws["early_out_marginal_ms"] = drawer(_gl_source(
+                    library_source([sl.key]), decl, f"{sl.struct} c = {sl.load}(u_lobe); float cut = {sl.support}(c);",
+                    f"(x > cut ? {sl.function}(x, c) : 0.0)", lights), uniforms)
             times = _paired_times(draws, config.reps)
             baselines.append(times["baseline"])
             out[method] = {key: float(np.median(t - times["baseline"])) * 1e3
@@ -258,7 +262,7 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
         out["baseline_ms"] = float(np.median(np.concatenate(baselines))) * 1e3
         pow_cost = out.get("exact", {})
         for method in config.methods:
-            for key in ("marginal_ms", "uniform_marginal_ms"):
+            for key in ("marginal_ms", "uniform_marginal_ms", "early_out_marginal_ms"):
                 if key in out[method] and pow_cost.get(key, 0) > 0:
                     out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
         return out

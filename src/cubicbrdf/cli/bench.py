@@ -48,11 +48,14 @@ def _report(doc: dict[str, Any]) -> str:
         gl = doc["gl"]
         lines += ["", f"gl: marginal ms per frame over a baseline of {gl['baseline_ms']:.2f} ms "
                       f"({gl['evaluations']:,} lobe evaluations a frame)",
-                  f"{'model':10s} {'load ms':>8s} {'x pow':>6s} {'uniform ms':>10s} {'x pow':>6s}"]
+                  f"{'model':10s} {'load ms':>8s} {'x pow':>6s} {'uniform ms':>10s} {'x pow':>6s} {'early-out ms':>12s} {'x pow':>6s}"]
         for model, row in gl.items():
             if isinstance(row, dict):
+                early = (f" {row['early_out_marginal_ms']:12.2f} {row.get('early_out_ratio_to_pow', float('nan')):6.2f}"
+                         if "early_out_marginal_ms" in row else "")
                 lines.append(f"{model:10s} {row.get('marginal_ms', float('nan')):8.2f} {row.get('ratio_to_pow', float('nan')):6.2f} "
-                             f"{row.get('uniform_marginal_ms', float('nan')):10.2f} {row.get('uniform_ratio_to_pow', float('nan')):6.2f}")
+                             f"{row.get('uniform_marginal_ms', float('nan')):10.2f} {row.get('uniform_ratio_to_pow', float('nan')):6.2f}"
+                             + early)
     if "frame" in doc:
         counts = list(next(iter(doc["frame"].values())))
         lines += ["", f"frame: default scene {doc['frame_size'][0]}x{doc['frame_size'][1]}, ms a frame (read-back included)",

@@ -61,6 +61,8 @@ class ShaderLobe:
         The struct's fields in declaration order.
     uniforms : callable
         ``uniforms(n, **resolved_options) -> dict`` of float64 field values.
+    support : str or None
+        GLSL ``float support(struct c)``: the cosine below which the lobe is 0 (None: it never is).
     """
 
     key: str
@@ -69,6 +71,7 @@ class ShaderLobe:
     struct: str
     fields: tuple[str, ...]
     uniforms: Callable[..., dict[str, float]]
+    support: str | None = None
 
     @property
     def load(self) -> str:
@@ -98,7 +101,8 @@ class _ShaderTable(Mapping):
             for name, model in registry().items():
                 for form, spec in model.shaders.items():
                     key = model_key(name, {"form": form})
-                    table[key] = ShaderLobe(key, model.glsl, spec.function, spec.struct, spec.fields, _uniforms(spec))
+                    table[key] = ShaderLobe(key, model.glsl, spec.function, spec.struct, spec.fields, _uniforms(spec),
+                                            spec.support)
             self.__dict__.update(_cache=table, _version=_registry_version())
         return self.__dict__["_cache"]
 

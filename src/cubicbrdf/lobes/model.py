@@ -80,6 +80,10 @@ class ShaderSpec:
         model's GLSL file.
     fields : tuple of str
         The struct's fields (from the coefficient record).
+    support : str or None
+        For a lobe that is exactly 0 below a cosine: the GLSL function
+        ``float support(struct c)`` giving that cosine, which a light loop may
+        use to skip the lobe (the renderer's and the GL bench's early-out).
     """
 
     function: str
@@ -87,6 +91,7 @@ class ShaderSpec:
     coefficients: Callable[..., Any]
     fields: tuple[str, ...]
     from_n: str | None = None
+    support: str | None = None
 
 
 @dataclass(frozen=True)
@@ -190,9 +195,9 @@ class LobeModel:
 
 
 def shader_spec(function: str, struct: str, coefficients: Callable[..., Any], record: type,
-                from_n: str | None = None) -> ShaderSpec:
+                from_n: str | None = None, support: str | None = None) -> ShaderSpec:
     """A :class:`ShaderSpec` whose fields are those of the NamedTuple ``record``."""
-    return ShaderSpec(function, struct, coefficients, tuple(record._fields), from_n)
+    return ShaderSpec(function, struct, coefficients, tuple(record._fields), from_n, support)
 
 
 # -- the registry --------------------------------------------------------------------------------------

@@ -63,19 +63,22 @@ class RenderResult:
 
 
 @cache
-def _fragment_source(lobe_key: str, sphere: bool) -> str:
+def _fragment_source(lobe_key: str, sphere: bool, early_out: bool = False) -> str:
     from ..glsl import SHADER_LOBES
     from ..glsl.export import illumination_source
 
     lobe = SHADER_LOBES[lobe_key]
+    skip = early_out and lobe.support is not None
     return Template(shader_file("scene.frag")).substitute(
         defines="#define CUBICBRDF_SPHERE 1" if sphere else "",
         library=library_source([lobe_key]),
         illumination=illumination_source("glsl"),
         max_lights=MAX_LIGHTS,
         struct=lobe.struct,
-        function=lobe.function,
         load=lobe.load,
+        prologue=f"float support = {lobe.support}(lobe);  // the lobe is exactly 0 at x <= support" if skip else "",
+        evaluate=(f"float f = 0.0;\n        if (x > support) f = {lobe.function}(x, lobe);" if skip
+                  else f"float f = {lobe.function}(x, lobe);"),
     )
 
 
@@ -98,6 +101,10 @@ class Renderer:
         larger than the context's maximum (``ctx.max_samples``; 4 on
         llvmpipe). Anything else is a ``ValueError`` naming the value and
         what the context supports; nothing is silently reduced.
+    early_out : bool, default False
+        For lobes that declare a support (a cosine below which they are
+        exactly 0), skip the lobe's evaluation for lights below it. The image
+        is the same; whether it is faster is measured (docs/performance.md).
 
     Examples
     --------
@@ -108,7 +115,7 @@ class Renderer:
         png = to_srgb8(frame.linear)
     """
 
-    def __init__(self, ctx: Any = None, *, samples: int = 4) -> None:
+    def __init__(self, ctx: Any = None, *, samples: int = 4, early_out: bool = False) -> None:
         if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
             raise ValueError(f"samples must be an integer >= 1, got {samples!r}")
         if samples & (samples - 1):
@@ -122,6 +129,7 @@ class Renderer:
             raise ValueError(f"samples={samples}: this OpenGL context ({device}) supports at most {max_samples} "
                              "samples a pixel")
         self.samples = int(samples)
+        self.early_out = bool(early_out)
         self._programs: dict[tuple[str, bool], Any] = {}
         self._meshes: dict[Any, tuple[Mesh, Any, Any]] = {}
         self._vaos: dict[tuple[tuple[str, bool], Any], Any] = {}
@@ -141,7 +149,8 @@ class Renderer:
     def _program(self, lobe_key: str, sphere: bool) -> Any:
         key = (lobe_key, sphere)
         if key not in self._programs:
-            self._programs[key] = self.gl.program(shader_file("scene.vert"), _fragment_source(lobe_key, sphere))
+            self._programs[key] = self.gl.program(shader_file("scene.vert"),
+                                                  _fragment_source(lobe_key, sphere, self.early_out))
         return self._programs[key]
 
     def _mesh_buffers(self, key: Any, mesh: Mesh) -> tuple[Any, Any]:

@@ -6,7 +6,8 @@
 // below, one source of truth each. Output: linear RGB, alpha = 1 (coverage
 // after the MSAA resolve).
 // The template fields (defines, lobe library, illumination model, struct,
-// functions) are filled in by render/gl.py with string.Template.
+// functions, and the lobe's evaluation: plain, or with an early-out below the
+// lobe's support) are filled in by render/gl.py with string.Template.
 $defines
 $library
 $illumination
@@ -59,11 +60,13 @@ void main() {
     $struct lobe = $load(u_lobe);
     CubicbrdfShading m = cubicbrdf_shading(u_ambient, u_k_a, u_k_d, u_k_s, u_diffuse, u_specular, u_phong);
     vec3 colour = m.ambient;
+    $prologue
     for (int i = 0; i < u_light_count; ++i) {
         vec4 lv = u_light_vec[i];
         vec3 L = normalize(lv.w > 0.5 ? lv.xyz - P : lv.xyz);
         float x = cubicbrdf_specular_cosine(N, L, V, m);
-        colour += cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, $function(x, lobe));
+        $evaluate
+        colour += cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, f);
     }
     frag_colour = vec4(colour, 1.0);
 }
