@@ -56,6 +56,16 @@ def mp_reference(method, x, n, k=4):
                    for poly in RATIONAL4_POLYNOMIALS)
         t = (1 - x) / s
         return x / (1 + a * t + b * t**2 + c * t**3) ** 4
+    if method == "poly8":
+        # x max(0, 1 + a t + b t^2 + c t^3)^8, t = (1 - x)/s (project issue 16), coefficients
+        # from the fitted constants (their definition), evaluated here at 50 digits
+        from cubicbrdf.coefficients import POLY8_POLYNOMIALS
+
+        _, s = mp_split(n)
+        a, b, c = ((mpmath.mpf("0.5") - s) * sum(mpmath.mpf(p) * s**j for j, p in enumerate(poly))
+                   for poly in POLY8_POLYNOMIALS)
+        t = (1 - x) / s
+        return x * max(mpmath.mpf(0), 1 + a * t + b * t**2 + c * t**3) ** 8
     q, _ = mp_split(n)
     a, b, c, d = mp_paper_cubic(n)
     A, B = mp_paper_tail(n)
@@ -98,6 +108,13 @@ def np_reference(model, x, n):
         a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in RATIONAL4_POLYNOMIALS)
         t = (1 - x) / s
         return x / (1 + a * t + b * t**2 + c * t**3) ** 4
+    if model == "poly8":
+        from cubicbrdf.coefficients import POLY8_POLYNOMIALS
+
+        s = -np.expm1(-np.log(2) / n)
+        a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in POLY8_POLYNOMIALS)
+        t = (1 - x) / s
+        return x * np.maximum(0.0, 1 + a * t + b * t**2 + c * t**3) ** 8
     if model.startswith("power_k"):
         k = float(model[7:])
         y = math.sqrt(n / k) * np.arccos(x)

@@ -319,3 +319,60 @@ def rational4_coefficients(n: Any) -> Rational4:
     with _quiet():  # 1/s overflows to inf (silently) only for n > ~1.2e308
         inv_s = 1.0 / s
     return Rational4(*(_scalar_or_array(v) for v in (inv_s, a, b, c)))
+
+
+# ---------------------------------------------------------------- beyond the paper: poly8
+POLY8_POLYNOMIALS = (
+    (-0.17329299106966317, -0.018209384966023687, 0.17505085694206862, -1.2444930412392667, 1.7308589362645659, -1.3589732066256093),  # a
+    (0.0075207532464161425, -0.08968738660649495, -0.2518252153765781, 1.552002815724966, -0.3676359598536096, 1.1632734299682117),  # b
+    (-0.00019613766396134967, 0.004316484474140706, 0.010873530126939446, -0.4527641006808364, -0.8327779531473888, -0.7733284248822068),  # c
+)
+"""Constants p_0..p_5 of each poly8 coefficient, ``(1/2 - s) * (p_0 + p_1 s + ... + p_5 s^5)``.
+
+Fitted by ``scripts/fit_poly8.py`` (project issue 16): minimax of the two goals
+(whole lobe 1/255, epicentre relative 0.2 %) held to each exponent's own
+per-n optimum, with b^2 <= 0.9 * 3ac imposed (so P' < 0 for every t). The
+error figures of the method are measured with these constants."""
+
+
+class Poly8(NamedTuple):
+    r"""Coefficients of :math:`x \max(0, 1 + a t + b t^2 + c t^3)^8` with :math:`t = (1 - x) s^{-1}`."""
+
+    inv_s: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+
+
+def poly8_coefficients(n: Any) -> Poly8:
+    r"""Coefficients of the ``poly8`` lobe, closed form in the gap :math:`s = 1 - 0.5^{1/n}`.
+
+    .. math::
+
+        f(x) = x \max(0, P(t))^8, \quad P(t) = 1 + a t + b t^2 + c t^3, \quad t = \frac{1 - x}{s},
+
+        a, b, c = \left(\tfrac12 - s\right) \sum_{j=0}^{5} p_j s^j
+
+    with the constants :data:`POLY8_POLYNOMIALS`. All three vanish at n = 1
+    (s = 1/2), where f = x exactly; a < 0, c < 0 and b^2 < 3ac for every
+    n > 1, so P is strictly decreasing in t and has one real root.
+
+    Examples
+    --------
+    >>> r = poly8_coefficients(1)
+    >>> float(r.inv_s), float(r.a), float(r.b), float(r.c)
+    (2.0, 0.0, 0.0, 0.0)
+    >>> [round(float(v), 5) for v in poly8_coefficients(1e9)[1:]]
+    [-0.08665, 0.00376, -0.0001]
+    """
+    n, s, q, ns = _gap_terms(n)
+    lead = 0.5 - s
+    # "+ 0.0" turns the -0.0 of a negative polynomial times lead = 0 (n = 1) into 0.0
+    a, b, c = (lead * (p0 + s * (p1 + s * (p2 + s * (p3 + s * (p4 + s * p5))))) + 0.0
+               for p0, p1, p2, p3, p4, p5 in POLY8_POLYNOMIALS)
+    with _quiet():  # 1/s overflows to inf (silently) only for n > ~1.2e308
+        inv_s = 1.0 / s
+    return Poly8(*(_scalar_or_array(v) for v in (inv_s, a, b, c)))
+
+
+__all__ += ["POLY8_POLYNOMIALS", "Poly8", "poly8_coefficients"]
