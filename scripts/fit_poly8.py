@@ -29,7 +29,7 @@ the issue's two goals weighted by their bounds (E <= 1 everywhere: both met).
    fit exponents for comparison, the monotonicity / no-re-rise check (exact, from
    the cubic's critical points, over 200 000 log-spaced n) and the large-n limit.
 
-Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_poly8.py   (about 2 minutes)
+Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_poly8.py   (about 5 minutes)
 """
 
 from __future__ import annotations

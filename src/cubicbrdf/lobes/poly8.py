@@ -55,7 +55,8 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     inv_s, a, b, c, t, p = _terms(x, n)
     with np.errstate(over="ignore", invalid="ignore"):
         dp_dt = a + t * (2 * b + t * (3 * c))
-        p7 = p**7
+        p2 = p * p
+        p7 = (p2 * p2) * p2 * p  # products, not **: numpy's scalar and array powers round differently
         # f = x P^8, dt/dx = -1/s: f' = P^8 - 8 x P^7 P' / s
         out = p7 * p - 8 * x * p7 * dp_dt * inv_s
     return np.where(p == 0, 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
