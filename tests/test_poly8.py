@@ -20,6 +20,7 @@ import pytest
 from cubicbrdf import lobe
 from cubicbrdf.coefficients import POLY8_POLYNOMIALS, poly8_coefficients
 from cubicbrdf.glsl import glsl_source, library_source
+from cubicbrdf.glsl.brdf_explorer import _needed_from_n, from_n_source
 from cubicbrdf.glsl.device import GLLobeEvaluator
 from cubicbrdf.lobes.poly8 import poly8_lobe, poly8_support
 
@@ -147,16 +148,18 @@ def test_support_is_zero_where_the_lobe_reaches_x_equals_0():
 
 
 def test_the_glsl_from_n_constants_are_poly8_polynomials():
-    # from_n carries POLY8_POLYNOMIALS as literals (the GLSL file has no templating): held equal here
-    src = glsl_source("poly8")
+    # from_n.glsl holds placeholders; BRDF Explorer files and these tests get POLY8_POLYNOMIALS filled in
+    src = from_n_source()
     block = src[src.index("cubicbrdf_poly8_from_n"):]
     for field, poly in zip("abc", POLY8_POLYNOMIALS):
         line = re.search(rf"c\.{field} = lead \*(.*?);", block, re.S).group(1)
         values = [float(v) for v in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", line)]
         assert values == [float(p) for p in poly], field
+    assert "cubicbrdf_poly8_from_n" not in glsl_source("poly8")  # one definition of from_n
 
 
 # ------------------------------------------------------------ on the GL device
+_FROM_N = "\n" + _needed_from_n(["cubicbrdf_poly8_from_n(n)"])  # with the cubicbrdf_gap it calls
 @pytest.fixture(scope="module")
 def evaluator(gl_context):
     with GLLobeEvaluator(gl_context) as ev:
@@ -165,7 +168,7 @@ def evaluator(gl_context):
 
 def test_from_n_on_the_device_matches_the_host(evaluator, gl):
     fragment = (
-        "#version 330 core\n" + library_source(["poly8"])
+        "#version 330 core\n" + library_source(["poly8"]) + _FROM_N
         + "\nuniform sampler2D u_x;\nout vec4 result;\nvoid main() {\n"
         "    float n = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).r;\n"
         "    CubicbrdfPoly8 c = cubicbrdf_poly8_from_n(n);\n"
@@ -185,7 +188,7 @@ def test_from_n_on_the_device_matches_the_host(evaluator, gl):
 
 def test_from_n_lobe_on_the_device_meets_the_errors(evaluator, gl):
     fragment = (
-        "#version 330 core\n" + library_source(["poly8"])
+        "#version 330 core\n" + library_source(["poly8"]) + _FROM_N
         + "\nuniform sampler2D u_x;\nout float result;\nvoid main() {\n"
         "    vec2 p = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).rg;\n"
         "    result = cubicbrdf_poly8(p.x, cubicbrdf_poly8_from_n(p.y));\n}\n"
@@ -197,3 +200,35 @@ def test_from_n_lobe_on_the_device_meets_the_errors(evaluator, gl):
         got = evaluator.run(prog, inputs, 1, {})[..., 0].astype(np.float64)
         ref = lobe(x.astype(np.float64), n, "poly8")
         assert np.max(np.abs(got - ref)) <= 1e-5, n
+
+
+def test_the_shader_support_is_a_safe_cut_and_near_the_true_one(evaluator, gl):
+    fragment = (
+        "#version 330 core\n" + library_source(["poly8"])
+        + "\nuniform sampler2D u_x;\nuniform CubicbrdfPoly8 u_lobe;\nout float result;\nvoid main() {\n"
+        "    result = cubicbrdf_poly8_support(u_lobe);\n}\n"
+    )
+    prog = evaluator.program(fragment)
+    from cubicbrdf.glsl import shader_uniforms
+
+    for n in (2.0, 8.0, 9.0, 12.0, 25.0, 100.0, 1000.0, 1e4, 1e5):
+        uniforms = {f"u_lobe.{k}": v for k, v in shader_uniforms("poly8", n).items()}
+        cut = float(evaluator.run(prog, np.zeros((1, 1), np.float32), 1, uniforms)[0, 0])
+        true = float(poly8_support(n))
+        assert cut <= true + 1e-6, n  # never skips a light where the lobe is not 0 (float32 rounding aside)
+        x = np.float32(np.nextafter(np.float32(cut), np.float32(0)))
+        assert float(lobe(np.float32(x), n, "poly8")) <= 1e-6, n  # below the cut the lobe is (float32) 0
+        if true > 0.05:
+            assert true - cut < 0.01, (n, cut, true)  # and the cut is close: it skips what it can
+
+
+@pytest.mark.parametrize("n", [25.0, 500.0])
+def test_early_out_renders_the_same_image(gl, n):
+    from cubicbrdf.render.gl import Renderer
+    from cubicbrdf.render.scene import builtin_scene
+
+    scene = builtin_scene("spheres").with_overrides("poly8", n)
+    with Renderer(gl, samples=1) as plain, Renderer(gl, samples=1, early_out=True) as early:
+        a = plain.render(scene, 64, 40).linear
+        b = early.render(scene, 64, 40).linear
+    assert float(np.abs(a - b).max()) <= 1e-6

@@ -24,11 +24,11 @@ from importlib import resources
 from string import Template
 
 from .._checks import normalise_name
-from ..coefficients import RATIONAL4_POLYNOMIALS
+from ..coefficients import POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
 from ..lobes import LOBE_METHODS, get_model
 from . import glsl_source, library_source, shader_lobe
 
-__all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_explorer_models", "brdf_file", "parse_brdf"]
+__all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_explorer_models", "brdf_file", "from_n_source", "parse_brdf"]
 
 RESERVED_NAMES = frozenset(
     "gamma brightness exposure incidentVector incidentTheta incidentPhi useNDotL useLogPlot drawColor "
@@ -45,17 +45,19 @@ BRDF_EXPLORER_MODELS = brdf_explorer_models()
 """The built-in models of the ``model="all"`` file (:func:`brdf_explorer_models` at import)."""
 
 
-def _from_n_source() -> str:
-    """from_n.glsl with the rational4 fit constants filled in from their one definition."""
+def from_n_source() -> str:
+    """from_n.glsl with the fitted constants (rational4's, poly8's) filled in from their one definition."""
     values = {f"{name}{j}": repr(float(p)) for name, poly in zip("abc", RATIONAL4_POLYNOMIALS)
               for j, p in enumerate(poly)}
+    values.update({f"p{name}{j}": repr(float(p)) for name, poly in zip("abc", POLY8_POLYNOMIALS)
+                   for j, p in enumerate(poly)})
     return Template(glsl_source("from_n")).substitute(values)
 
 
 def _from_n_blocks() -> dict[str, str]:
     """from_n.glsl split into its functions: name -> source."""
     blocks = {}
-    for block in re.split(r"\n\s*\n", _from_n_source()):
+    for block in re.split(r"\n\s*\n", from_n_source()):
         m = re.search(r"^\w+ (cubicbrdf_\w+)\(", block, re.M)
         if m:
             blocks[m.group(1)] = block.strip()

@@ -79,3 +79,15 @@ CubicbrdfRational4 cubicbrdf_rational4_from_n(float n) {
     c.c = lead * (${c0} + s * (${c1} + s * (${c2} + s * ${c3})));
     return c;
 }
+
+CubicbrdfPoly8 cubicbrdf_poly8_from_n(float n) {
+    // a, b, c = (1/2 - s) (p0 + p1 s + ... + p5 s^5): POLY8_POLYNOMIALS
+    float s = cubicbrdf_gap(n);
+    float lead = 0.5 - s;
+    CubicbrdfPoly8 c;
+    c.inv_s = 1.0 / s;
+    c.a = lead * (${pa0} + s * (${pa1} + s * (${pa2} + s * (${pa3} + s * (${pa4} + s * ${pa5})))));
+    c.b = lead * (${pb0} + s * (${pb1} + s * (${pb2} + s * (${pb3} + s * (${pb4} + s * ${pb5})))));
+    c.c = lead * (${pc0} + s * (${pc1} + s * (${pc2} + s * (${pc3} + s * (${pc4} + s * ${pc5})))));
+    return c;
+}

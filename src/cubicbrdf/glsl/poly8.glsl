@@ -21,21 +21,21 @@ float cubicbrdf_poly8(float x, CubicbrdfPoly8 c) {
     return x * p;
 }
 
-// a, b, c = (1/2 - s) (p0 + p1 s + ... + p5 s^5): cubicbrdf.coefficients.POLY8_POLYNOMIALS;
-// s from cubicbrdf_gap (from_n.glsl), the series where 1 - exp(-z) would cancel.
-CubicbrdfPoly8 cubicbrdf_poly8_from_n(float n) {
-    float z = 0.6931471805599453 / n;
-    float series = z * (1.0 - z * (0.5 - z * (0.16666666666666666 - z * (0.041666666666666664
-                 - z * (0.008333333333333333 - z * 0.001388888888888889)))));
-    float s = z > 0.25 ? 1.0 - exp(-z) : series;
-    float lead = 0.5 - s;
-    CubicbrdfPoly8 c;
-    c.inv_s = 1.0 / s;
-    c.a = lead * (-0.17329299106966317 + s * (-0.018209384966023687 + s * (0.17505085694206862
-        + s * (-1.2444930412392667 + s * (1.7308589362645659 + s * -1.3589732066256093)))));
-    c.b = lead * (0.0075207532464161425 + s * (-0.08968738660649495 + s * (-0.2518252153765781
-        + s * (1.552002815724966 + s * (-0.3676359598536096 + s * 1.1632734299682117)))));
-    c.c = lead * (-0.00019613766396134967 + s * (0.004316484474140706 + s * (0.010873530126939446
-        + s * (-0.4527641006808364 + s * (-0.8327779531473888 + s * -0.7733284248822068)))));
-    return c;
+// The cosine below which cubicbrdf_poly8 is exactly 0, for a light loop's
+// early-out (once per fragment; not part of the lobe's cost). Bisection on P
+// over t in [0, min(64, 1/s)] keeps P(hi) <= 0, so the cut never hides a
+// non-zero value; 16 steps put it within 64 / 2^16 of P's root in t. Where P
+// has no root below t = 64 (n < 8.6 reaches x = 0 first) it returns 0: no skip.
+float cubicbrdf_poly8_support(CubicbrdfPoly8 c) {
+    float lo = 0.0;
+    float hi = min(64.0, c.inv_s);
+    if (1.0 + hi * (c.a + hi * (c.b + hi * c.c)) > 0.0)
+        return 0.0;
+    for (int i = 0; i < 16; ++i) {
+        float mid = 0.5 * (lo + hi);
+        bool zero = 1.0 + mid * (c.a + mid * (c.b + mid * c.c)) <= 0.0;
+        hi = zero ? mid : hi;
+        lo = zero ? lo : mid;
+    }
+    return max(1.0 - hi / c.inv_s, 0.0);
 }

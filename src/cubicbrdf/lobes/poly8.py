@@ -154,7 +154,7 @@ def poly8_support(n: Any) -> Any:
 MODEL = LobeModel(
     "poly8", _value, _derivative, "x max(0,P(t))^8, division-free", "cubicbrdf, project issue 16",
     shaders={"": shader_spec("cubicbrdf_poly8", "CubicbrdfPoly8", lambda n, **_: poly8_coefficients(n),
-                             Poly8, "cubicbrdf_poly8_from_n")},
+                             Poly8, "cubicbrdf_poly8_from_n", support="cubicbrdf_poly8_support")},
     glsl="poly8", kernel="poly8",
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:olive"},
