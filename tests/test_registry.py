@@ -57,7 +57,18 @@ def test_every_model_has_every_artefact(name):
     if not (set(model.options) - {"form"}):
         assert model.tags & {"reference", "epicentre", "tail", "whole_lobe"}, name
         assert "demo" in model.tags, name
-    assert model.colour().startswith(("tab:", "black"))
+    from matplotlib.colors import is_color_like
+
+    assert is_color_like(model.colour())
+
+
+def test_models_drawn_together_have_distinct_colours():
+    from cubicbrdf import analysis
+    from cubicbrdf.plotting import COLOURS
+
+    for drawn in (models_tagged("error_plots"), analysis.FLOAT16_MODELS, models_tagged("whole_lobe")):
+        colours = [COLOURS[m] for m in drawn]
+        assert len(set(colours)) == len(colours), dict(zip(drawn, colours))
 
 
 def test_derived_tables_follow_the_registry():
@@ -68,7 +79,7 @@ def test_derived_tables_follow_the_registry():
     assert brdf_explorer_models() == BUILT_IN
     assert analysis.EPICENTRE_MODELS == models_tagged("epicentre")
     assert "combined:monomial" in analysis.FLOAT16_MODELS
-    assert cubicbrdf.RECOMMENDED_METHOD == models_tagged("recommended")[0] == "rational4"
+    assert cubicbrdf.RECOMMENDED_METHOD == models_tagged("recommended")[0] == "poly8"
 
 
 def test_one_spelling_of_a_variant_everywhere():

@@ -263,8 +263,9 @@ def bench_gl(ctx: Any, config: BenchConfig, variants: Sequence[str] = ("load", "
         pow_cost = out.get("exact", {})
         for method in config.methods:
             for key in ("marginal_ms", "uniform_marginal_ms", "early_out_marginal_ms"):
-                if key in out[method] and pow_cost.get(key, 0) > 0:
-                    out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[key]
+                base = "marginal_ms" if key == "early_out_marginal_ms" else key  # pow has no support: its plain cost
+                if key in out[method] and pow_cost.get(base, 0) > 0:
+                    out[method][key.replace("marginal_ms", "ratio_to_pow")] = out[method][key] / pow_cost[base]
         return out
     finally:
         gl.close()

@@ -33,9 +33,9 @@ float cubicbrdf_poly8_support(CubicbrdfPoly8 c) {
         return 0.0;
     for (int i = 0; i < 16; ++i) {
         float mid = 0.5 * (lo + hi);
-        bool zero = 1.0 + mid * (c.a + mid * (c.b + mid * c.c)) <= 0.0;
-        hi = zero ? mid : hi;
-        lo = zero ? lo : mid;
+        float p = 1.0 + mid * (c.a + mid * (c.b + mid * c.c));
+        hi = p <= 0.0 ? mid : hi;
+        lo = p <= 0.0 ? lo : mid;
     }
     return max(1.0 - hi / c.inv_s, 0.0);
 }

@@ -109,12 +109,14 @@ LOBE_METHODS: Mapping[str, LobeModel] = registry()
 """Every registered lobe model by name (a live read-only view of the registry, :mod:`.model`)."""
 
 RECOMMENDED_METHOD = models_tagged("recommended")[0]
-"""The method we recommend, on the evidence of docs/beyond.md: one rational
-function, <= 0.515 % of the peak over the whole lobe and <= 0.28 % relative in
-the epicentre for every real n in [1, 1000] (the paper's combined lobe: 10 %
-and 0.70 %), at a fraction of pow's cost: 0.34x pow on llvmpipe (combined
-0.19x) and the same memory-bound throughput as combined on the compiled CPU
-backend. ``lobe()``'s default stays the paper's ``"combined"``."""
+"""The method we recommend (the model tagged ``recommended``), on the evidence of
+docs/beyond.md: ``poly8``, x max(0, P(t))^8, with no division and no
+transcendental function. Over every real n in [1, 1e5] it stays within
+0.400 % of the peak over the whole lobe (at n = 1.5; ``rational4``: 0.515 %,
+the paper's combined lobe: 10 %) and 0.200 % relative in the epicentre
+(``rational4``: 0.275 %), and on llvmpipe it costs 0.24x pow against
+``rational4``'s 0.20x and combined's 0.24x in the same run (a tie within
+noise). ``lobe()``'s default stays the paper's ``"combined"``."""
 
 
 def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = False) -> tuple[LobeModel, ...]:

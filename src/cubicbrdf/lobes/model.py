@@ -244,7 +244,7 @@ def models_tagged(tag: str) -> tuple[str, ...]:
     Examples
     --------
     >>> models_tagged("recommended")
-    ('rational4',)
+    ('poly8',)
     """
     check_choice(tag, TAGS, what="tag")
     return tuple(name for name, model in _REGISTRY.items() if tag in model.tags)

@@ -111,7 +111,7 @@ MODEL = LobeModel(
     shaders={"": shader_spec("cubicbrdf_rational4", "CubicbrdfRational4", lambda n, **_: rational4_coefficients(n),
                              Rational4, "cubicbrdf_rational4_from_n")},
     glsl="rational4", kernel="rational4",
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:gray"},
     order=70,
 )
