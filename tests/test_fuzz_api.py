@@ -40,7 +40,7 @@ FORMS = ("stable", "monomial")
 BIT_FOR_BIT = {"schlick", "cubic", "tail", "combined", "rational4"}
 MODEL_FUNCTIONS = {
     "combined": cubicbrdf.combined_lobe, "cubic": cubicbrdf.cubic_lobe, "exact": cubicbrdf.exact_lobe,
-    "power_k": cubicbrdf.power_k_lobe, "rational4": cubicbrdf.rational4_lobe,
+    "power_k": cubicbrdf.power_k_lobe, "rational4": cubicbrdf.rational4_lobe, "poly8": cubicbrdf.poly8_lobe,
     "schlick": cubicbrdf.schlick_lobe, "sg": cubicbrdf.sg_lobe, "tail": cubicbrdf.tail_lobe,
 }
 
@@ -339,7 +339,7 @@ def test_every_public_name_is_fuzzed():
         "half_vector", "lobe", "lobe_derivative", "mirror_direction", "phong_cosine", "power_k_lobe",
         "rational4_coefficients", "rational4_lobe", "schlick_lobe", "sg_lobe", "shade", "split_gap",
         "split_point", "table_row", "tail_coefficients", "tail_lobe", "tail_stable_coefficients",
-        "models_tagged", "parse_model_name", "register_model", "shader_spec",
+        "models_tagged", "parse_model_name", "register_model", "shader_spec", "poly8_lobe", "poly8_support",
     }
     assert set(cubicbrdf.__all__) == covered  # a new public name needs a property here
     assert cubicbrdf.RECOMMENDED_METHOD in LOBE_METHODS
@@ -386,3 +386,17 @@ def test_shader_spec_fields_come_from_the_record():
 
     spec = cubicbrdf.shader_spec("f", "S", lambda n, **_: Rec(n, n), Rec)
     assert spec.fields == ("a", "b") and spec.from_n is None
+
+
+@FEW
+@given(st.floats(1.0, 1e6))
+def test_poly8_support_is_where_the_lobe_starts(n):
+    with STRICT:
+        x0 = float(cubicbrdf.poly8_support(n))
+        assert 0.0 <= x0 < 1.0
+        assert float(cubicbrdf.poly8_lobe(x0, n)) == 0.0
+        above = np.nextafter(x0, 1.0)
+        assert float(cubicbrdf.poly8_lobe(above, n)) > 0.0 or above < 1e-300
+        assert float(cubicbrdf.poly8_lobe(np.float64(x0 / 2), n)) == 0.0
+    with pytest.raises(ValueError, match="n must be"):
+        cubicbrdf.poly8_support(0.5)

@@ -64,6 +64,7 @@ from .lobes import (
     sg_lobe,
     tail_lobe,
 )
+from .lobes.poly8 import poly8_lobe, poly8_support
 from .shading import shade
 from .tables import coefficient_table, table_row
 
@@ -91,6 +92,8 @@ __all__ = [
     "models_tagged",
     "parse_model_name",
     "phong_cosine",
+    "poly8_lobe",
+    "poly8_support",
     "power_k_lobe",
     "rational4_coefficients",
     "rational4_lobe",
