@@ -44,14 +44,17 @@ import numpy as np
 from ._checks import as_exponent
 
 __all__ = [
+    "POLY8_POLYNOMIALS",
     "RATIONAL4_POLYNOMIALS",
     "CubicMonomial",
+    "Poly8",
     "Rational4",
     "CubicStable",
     "TailMonomial",
     "TailStable",
     "cubic_coefficients",
     "cubic_stable_coefficients",
+    "poly8_coefficients",
     "rational4_coefficients",
     "split_gap",
     "split_point",
@@ -312,13 +315,22 @@ def rational4_coefficients(n: Any) -> Rational4:
     >>> [round(float(v), 4) for v in rational4_coefficients(1e9)[1:]]
     [0.1736, 0.0144, 0.0012]
     """
+    return Rational4(*_fitted_in_gap(n, RATIONAL4_POLYNOMIALS))
+
+
+def _fitted_in_gap(n: Any, polynomials: tuple[tuple[float, ...], ...]) -> tuple[Any, ...]:
+    """``(1/s, *((1/2 - s) p(s) for p in polynomials))``, each p by Horner's rule (p_0 + s (p_1 + ...))."""
     n, s, q, ns = _gap_terms(n)
     lead = 0.5 - s
-    # "+ 0.0" turns the -0.0 of a negative polynomial times lead = 0 (n = 1) into 0.0
-    a, b, c = (lead * (p0 + s * (p1 + s * (p2 + s * p3))) + 0.0 for p0, p1, p2, p3 in RATIONAL4_POLYNOMIALS)
+    values = []
+    for poly in polynomials:
+        acc = poly[-1]
+        for p in reversed(poly[:-1]):
+            acc = p + s * acc
+        values.append(lead * acc + 0.0)  # "+ 0.0": the -0.0 of a negative p times lead = 0 (n = 1) becomes 0.0
     with _quiet():  # 1/s overflows to inf (silently) only for n > ~1.2e308
         inv_s = 1.0 / s
-    return Rational4(*(_scalar_or_array(v) for v in (inv_s, a, b, c)))
+    return tuple(_scalar_or_array(v) for v in (inv_s, *values))
 
 
 # ---------------------------------------------------------------- beyond the paper: poly8
@@ -365,14 +377,4 @@ def poly8_coefficients(n: Any) -> Poly8:
     >>> [round(float(v), 5) for v in poly8_coefficients(1e9)[1:]]
     [-0.08665, 0.00376, -0.0001]
     """
-    n, s, q, ns = _gap_terms(n)
-    lead = 0.5 - s
-    # "+ 0.0" turns the -0.0 of a negative polynomial times lead = 0 (n = 1) into 0.0
-    a, b, c = (lead * (p0 + s * (p1 + s * (p2 + s * (p3 + s * (p4 + s * p5))))) + 0.0
-               for p0, p1, p2, p3, p4, p5 in POLY8_POLYNOMIALS)
-    with _quiet():  # 1/s overflows to inf (silently) only for n > ~1.2e308
-        inv_s = 1.0 / s
-    return Poly8(*(_scalar_or_array(v) for v in (inv_s, a, b, c)))
-
-
-__all__ += ["POLY8_POLYNOMIALS", "Poly8", "poly8_coefficients"]
+    return Poly8(*_fitted_in_gap(n, POLY8_POLYNOMIALS))
