@@ -409,4 +409,4 @@ def test_cli_failure_leaves_no_partial_files(tmp_path, monkeypatch, capsys):
     assert main(["analyze", "--n-max", "2", "--json", str(target), "--figures", str(figures)]) == 1
     assert "disk full (simulated)" in capsys.readouterr().err
     assert not target.exists()
-    assert list(figures.iterdir()) == []  # the first figure was staged, never moved into place
+    assert not figures.exists()  # the first figure was staged, never moved into place; the folder made for it went too

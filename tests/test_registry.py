@@ -236,3 +236,33 @@ def test_register_model_refuses_bad_models(tmp_path):
         cubicbrdf.register_model(empty)
     with pytest.raises(ValueError, match="a LobeModel or a .py file"):
         cubicbrdf.register_model(tmp_path / "missing.py")
+
+
+def test_register_model_leaves_nothing_behind_when_it_fails(tmp_path):
+    import sys
+
+    import json as json_module
+
+    clash = tmp_path / "json.py"
+    clash.write_text("x = 1\n")
+    with pytest.raises(ValueError, match="a module named 'json' is already imported"):
+        cubicbrdf.register_model(clash)
+    assert sys.modules["json"] is json_module and hasattr(json_module, "dumps")
+    empty = tmp_path / "nomodel_here.py"
+    empty.write_text("x = 1\n")
+    with pytest.raises(ValueError, match="declares neither"):
+        cubicbrdf.register_model(empty)
+    assert "nomodel_here" not in sys.modules
+    two = tmp_path / "two_models.py"
+    two.write_text("from dataclasses import replace\nfrom cubicbrdf import LOBE_METHODS\n"
+                   "MODELS = (replace(LOBE_METHODS['exact'], name='fresh_one'), LOBE_METHODS['schlick'])\n")
+    with pytest.raises(ValueError, match="'schlick' is already registered"):
+        cubicbrdf.register_model(two)
+    assert "fresh_one" not in LOBE_METHODS and "two_models" not in sys.modules
+
+
+def test_variant_spellings_normalise_to_one():
+    assert parse_model_name("combined:MONOMIAL") == parse_model_name(" combined : monomial ") == ("combined", {"form": "monomial"})
+    assert parse_model_name("combined:stable") == parse_model_name("combined") == ("combined", {})
+    assert float(cubicbrdf.lobe(0.9, 25, "combined:MONOMIAL", form="monomial")) == float(
+        cubicbrdf.lobe(0.9, 25, "combined", form="monomial"))

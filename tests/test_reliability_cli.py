@@ -339,3 +339,69 @@ def test_eval_takes_negative_numbers_and_variants(capsys):
     assert float(capsys.readouterr().out.split("\t")[1]) == float(lobe(0.99, 25, "combined", form="monomial"))
     assert main(["eval", "--method", "combined:nope", "--n", "25", "1"]) == 2
     assert "--method 'combined:nope'" in capsys.readouterr().err
+
+
+# -- found by review: long names, ignored signals, folders made for nothing, trailing slashes --------------
+
+
+def test_the_longest_names_the_file_system_takes_work(tmp_path, capsys):
+    for length in (251, 236):  # 255 bytes with ".csv"; and one replacing an existing file
+        target = tmp_path / ("a" * length + ".csv")
+        if length == 236:
+            target.write_text("old")
+        assert main(["table", "--n-max", "2", "-o", str(target)]) == 0, capsys.readouterr().err
+        assert target.read_text().startswith("n,")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["a" * 251 + ".csv", "a" * 236 + ".csv"])
+
+
+def test_an_ignored_sigint_does_not_cancel_the_commit(tmp_path):
+    from cubicbrdf.cli._outputs import Outputs
+
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with Outputs("t") as out:
+            target = out.reserve(tmp_path / "a.txt", "-o")
+            out.write(target, lambda tmp: Path(tmp).write_text("new"))
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+            os.kill(os.getpid(), signal.SIGINT)  # pending while blocked, as under nohup
+            try:
+                written = out.commit()
+            finally:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert [p.name for p in written] == ["a.txt"] and (tmp_path / "a.txt").read_text() == "new"
+
+
+def test_a_refused_analyze_leaves_no_folder_it_made(tmp_path, capsys):
+    figures = tmp_path / "new" / "deep" / "figs"
+    assert main(["analyze", "--n-min", "5", "--n-max", "2", "--figures", str(figures)]) == 2
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_trailing_slash_is_not_a_file_name(tmp_path, capsys):
+    assert main(["table", "--n-max", "2", "--format", "csv", "-o", f"{tmp_path}/t.csv/"]) == 2
+    assert "not a file name" in capsys.readouterr().err and list(tmp_path.iterdir()) == []
+    assert main([*CPU_RENDER, "-o", f"{tmp_path}/t.png/"]) == 2
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_dangling_link_into_a_missing_folder_says_so(tmp_path, capsys):
+    link = tmp_path / "dl.csv"
+    link.symlink_to(tmp_path / "missing" / "out.csv")
+    assert main(["table", "--n-max", "2", "-o", str(link)]) == 2
+    assert "is a link to" in capsys.readouterr().err
+
+
+def test_write_errors_name_the_option_once(tmp_path, capsys, monkeypatch):
+    from cubicbrdf.cli import render as cli_render
+
+    def full(image):
+        def write(tmp):
+            raise OSError(28, "No space left on device")
+        return write
+
+    monkeypatch.setattr(cli_render, "_png_writer", full)
+    assert main([*CPU_RENDER, "-o", str(tmp_path / "a.png")]) == 1
+    err = capsys.readouterr().err
+    assert err == f"cubicbrdf: failed: -o {str(tmp_path / 'a.png')!r}: No space left on device\n"

@@ -37,7 +37,7 @@ from pathlib import Path
 
 from ._common import UsageError
 
-__all__ = ["Outputs"]
+__all__ = ["OutputError", "Outputs"]
 
 _SIGNALS = {signal.SIGINT, signal.SIGTERM}
 
@@ -58,6 +58,13 @@ def _kind(mode: int) -> str:
     if stat.S_ISSOCK(mode):
         return "a socket"
     return "not a regular file"
+
+
+class OutputError(OSError):
+    """A failure writing an output; its text names the option and the path the user gave."""
+
+    def __str__(self) -> str:
+        return str(self.strerror)
 
 
 class _Entry:
@@ -92,6 +99,7 @@ class Outputs:
         self.prog = prog
         self._entries: dict[Path, _Entry] = {}
         self._dirs: list[Path] = []
+        self._made: list[Path] = []
         self._committed = False
 
     # -- declaring ------------------------------------------------------------------------------------
@@ -103,8 +111,8 @@ class Outputs:
         naming ``option`` and ``path`` when it cannot be written.
         """
         shown = Path(path)
-        where = f"{self.prog}: {option} {str(shown)!r}"
-        if str(shown) in ("", ".") or shown.name in ("", ".", ".."):
+        where = f"{self.prog}: {option} {str(path)!r}"
+        if str(shown) in ("", ".") or shown.name in ("", ".", "..") or str(path).endswith(os.sep):
             raise UsageError(f"{where}: not a file name")
         final = Path(os.path.realpath(shown))  # through symbolic links, to the file they name
         try:
@@ -122,10 +130,13 @@ class Outputs:
             raise UsageError(f"{where}: the same file is already the output of {self._entries[final].shown}")
         folder = final.parent
         if not folder.is_dir():
+            if shown.is_symlink():
+                raise UsageError(f"{where} is a link to {str(final)!r}, whose folder does not exist")
             raise UsageError(f"{where}: folder {str(shown.parent)!r} does not exist")
         mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask()
         try:
-            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{final.stem}.", suffix=f".part{final.suffix}")
+            # short: a name the file system takes must stay takeable with our prefix and suffix
+            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{final.stem[:24]}.", suffix=f".part{final.suffix[:16]}")
         except OSError as exc:
             raise UsageError(f"{where}: cannot write in folder {str(folder)!r} ({exc.strerror})") from None
         os.close(fd)
@@ -142,8 +153,10 @@ class Outputs:
         where = f"{self.prog}: {option} {str(target)!r}"
         if target.exists() and not target.is_dir():
             raise UsageError(f"{where} must name a directory, got a file")
+        missing = [p for p in (target, *target.parents) if not p.exists()]
         try:
             target.mkdir(parents=True, exist_ok=True)
+            self._made.extend(missing)  # removed again (when empty) if nothing is committed
             stage = Path(tempfile.mkdtemp(prefix=".cubicbrdf-", dir=target))
         except OSError as exc:
             raise UsageError(f"{where}: cannot write there ({exc.strerror})") from None
@@ -171,46 +184,56 @@ class Outputs:
         try:
             write(entry.tmp)
         except OSError as exc:
-            raise OSError(exc.errno, f"{self.prog}: {entry.option} {str(entry.shown)!r}: "
-                                     f"{exc.strerror or type(exc).__name__}") from None
+            raise OutputError(exc.errno, f"{entry.option} {str(entry.shown)!r}: "
+                                         f"{exc.strerror or type(exc).__name__}") from None
         return final
 
     # -- committing -----------------------------------------------------------------------------------
     def commit(self) -> list[Path]:
-        """Rename every temporary file into place, all or none; return the paths as the user gave them."""
+        """Rename every temporary file into place, all or none; return the paths as the user gave them.
+
+        Raises ``InterruptedError`` (after the signal's own handler, which
+        normally raises first) if SIGINT or SIGTERM came while the outputs
+        were written: then nothing is committed.
+        """
         entries = list(self._entries.values())
         block = threading.current_thread() is threading.main_thread()
-        if block:
-            signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
         done: list[_Entry] = []
+        interrupted = False
         try:
-            if block and signal.sigpending() & _SIGNALS:
-                return []  # interrupted while writing: roll back; the signal is handled on unblock
-            for entry in entries:
-                os.chmod(entry.tmp, entry.mode)
-            try:
+            if block:
+                signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+                # an ignored signal (nohup, a background job) is pending too, but is no interrupt
+                handled = {sig for sig in _SIGNALS if signal.getsignal(sig) is not signal.SIG_IGN}
+                interrupted = bool(signal.sigpending() & handled)
+            if not interrupted:
                 for entry in entries:
-                    if entry.final.exists():
-                        entry.backup = entry.tmp.with_name(entry.tmp.name + ".old")
-                        try:
-                            os.link(entry.final, entry.backup)
-                        except OSError:  # no hard links on this file system: a copy
-                            shutil.copy2(entry.final, entry.backup)
-                    os.replace(entry.tmp, entry.final)
-                    done.append(entry)
-            except BaseException:
-                for entry in reversed(done):
-                    if entry.backup is not None:
-                        os.replace(entry.backup, entry.final)
-                    else:
-                        entry.final.unlink(missing_ok=True)
-                raise
-            self._committed = True
-            return [entry.shown for entry in entries]
+                    os.chmod(entry.tmp, entry.mode)
+                try:
+                    for entry in entries:
+                        if entry.final.exists():
+                            entry.backup = entry.final.with_name(f".cubicbrdf-{os.urandom(6).hex()}.old")
+                            try:
+                                os.link(entry.final, entry.backup)
+                            except OSError:  # no hard links on this file system: a copy
+                                shutil.copy2(entry.final, entry.backup)
+                        done.append(entry)  # before the rename: an interrupt right after it still rolls back
+                        os.replace(entry.tmp, entry.final)
+                except BaseException:
+                    for entry in reversed(done):
+                        if entry.backup is not None:
+                            os.replace(entry.backup, entry.final)
+                        elif not entry.tmp.exists():  # renamed into place: it was new, so it goes
+                            entry.final.unlink(missing_ok=True)
+                    raise
+                self._committed = True
         finally:
             self._cleanup()
             if block:
-                signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)  # a pending handled signal is raised here
+        if interrupted:
+            raise InterruptedError("interrupted before the outputs were written; every old file is as it was")
+        return [entry.shown for entry in entries]
 
     def _cleanup(self) -> None:
         for entry in self._entries.values():
@@ -224,8 +247,15 @@ class Outputs:
                 stage.rmdir()
             except OSError:
                 pass
+        if not self._committed:
+            for made in self._made:  # the deepest first: each goes only if empty
+                try:
+                    made.rmdir()
+                except OSError:
+                    pass
         self._entries.clear()
         self._dirs.clear()
+        self._made.clear()
 
     def __enter__(self) -> Outputs:
         return self

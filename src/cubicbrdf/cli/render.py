@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import sys
 from pathlib import Path
@@ -225,6 +226,9 @@ def _cmd_render(args: argparse.Namespace) -> int:
         except ValueError as exc:
             raise UsageError(f"cubicbrdf render: --exposure: {exc}") from None
 
+    for option, text in (("-o", args.output), ("--float-out", args.float_out), ("--metrics", args.metrics)):
+        if text and text.endswith(("/", os.sep)):  # Path() would drop the slash and write a file of that name
+            raise UsageError(f"cubicbrdf render: {option} {text!r}: not a file name")
     output = Path(args.output if args.output is not None else
                   (DEFAULT_OUTPUT if frames is None else Path(DEFAULT_OUTPUT).with_suffix(".gif")))
     suffix = output.suffix.lower()

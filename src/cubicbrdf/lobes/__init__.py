@@ -47,7 +47,18 @@ from .._checks import (
     zero_outside,
 )
 from ._forms import check_form
-from .model import LobeModel, ShaderSpec, model_key, models_tagged, parse_model_name, register, registry, shader_spec, variants
+from .model import (
+    LobeModel,
+    ShaderSpec,
+    model_key,
+    models_tagged,
+    parse_model_name,
+    register,
+    registry,
+    shader_spec,
+    unregister,
+    variants,
+)
 from .combined import combined_lobe, combined_lobe_derivative
 from .cubic import cubic_lobe, cubic_lobe_derivative
 from .exact import exact_lobe, exact_lobe_derivative
@@ -151,18 +162,37 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
     path = Path(source)
     if path.suffix != ".py" or not path.is_file():
         raise ValueError(f"source must be a LobeModel or a .py file that declares MODEL, got {str(source)!r}")
-    spec = importlib.util.spec_from_file_location(path.stem, path)
+    name = path.stem
+    other = sys.modules.get(name)
+    if other is not None and Path(getattr(other, "__file__", "") or "").resolve() != path.resolve():
+        raise ValueError(f"{str(path)!r}: a module named {name!r} is already imported ({other!r}); "
+                         "rename the model file")
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules[path.stem] = module  # importable by its stem: its kernel (and numba's cache) find it
+    sys.modules[name] = module  # importable by its stem: its kernel (and numba's cache) find it
     try:
         spec.loader.exec_module(module)
+        models = getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ())
+        if not models:
+            raise ValueError(f"{str(path)!r} declares neither MODEL nor MODELS")
+        taken = [m.name for m in models if isinstance(m, LobeModel) and m.name in LOBE_METHODS]
+        if taken and not replace:  # all or none: check every model before registering any
+            raise ValueError(f"{str(path)!r}: a model named {taken[0]!r} is already registered")
+        registered: list[LobeModel] = []
+        try:
+            for model in models:
+                registered.append(register(model, replace=replace))
+        except BaseException:
+            for model in registered:
+                unregister(model.name)
+            raise
+        return tuple(registered)
     except BaseException:
-        sys.modules.pop(path.stem, None)
+        if other is None:
+            sys.modules.pop(name, None)
+        else:
+            sys.modules[name] = other
         raise
-    models = getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ())
-    if not models:
-        raise ValueError(f"{str(path)!r} declares neither MODEL nor MODELS")
-    return tuple(register(model, replace=replace) for model in models)
 
 
 def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tuple[LobeModel, dict[str, Any]]:

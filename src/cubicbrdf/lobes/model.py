@@ -296,10 +296,12 @@ def parse_model_name(text: Any, what: str = "model") -> tuple[str, dict[str, Any
         raise ValueError(f"{what} {text!r} is not a model name (MODEL or MODEL:FORM)")
     name = check_choice(name, _REGISTRY, what=what)
     model = _REGISTRY[name]
-    options = {"form": form.strip()} if sep else {}
     if sep and not model.forms:
         raise ValueError(f"{what} {text!r}: model {name!r} has no forms")
-    model.resolve_options(options)
+    # one spelling: the form normalised, and the default form ("combined:stable") is the bare name
+    options = {"form": check_form(form)} if sep else {}
+    if options.get("form") == model.options.get("form"):
+        options = {}
     return name, options
 
 
