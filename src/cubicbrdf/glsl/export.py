@@ -87,8 +87,19 @@ def table_source(dialect: str, structs: tuple[str, ...] = tuple(_TABLE_FIELDS), 
     return to_dialect("\n".join(lines), dialect) if dialect == "c" else "\n".join(lines)
 
 
+def _from_n_for(keys: list[str]) -> str:
+    """The in-shader coefficient functions (``from_n``) of the stable forms among ``keys``, with what they call."""
+    from .brdf_explorer import _coefficient_call, _needed_from_n
+
+    methods = [key for key in keys if ":" not in key and SHADER_LOBES[key].file and get_model(key).shader().from_n]
+    return _needed_from_n([_coefficient_call(m) for m in methods])
+
+
 def _library(keys: list[str], dialect: str, table: bool) -> str:
     parts = [to_dialect(library_source(keys), dialect)]
+    from_n = _from_n_for(keys)
+    if from_n:  # per-pixel exponents (gloss maps): coefficients computed in the shader from n
+        parts.append(to_dialect(from_n, dialect))
     if table:
         structs = tuple(s for s in _TABLE_FIELDS if any(SHADER_LOBES[k].struct == s for k in keys))
         if structs:
