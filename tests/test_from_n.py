@@ -12,7 +12,7 @@ import pytest
 
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.glsl import library_source, shader_lobe
-from cubicbrdf.glsl.brdf_explorer import _coefficient_call, _needed_from_n
+from cubicbrdf.glsl.in_shader import from_n_call, from_n_library
 from cubicbrdf.glsl.device import GLLobeEvaluator
 from cubicbrdf.glsl.export import EXPORT_FORMATS, export_source
 
@@ -46,9 +46,9 @@ def evaluator(gl_context):
 @pytest.mark.parametrize("name", WITH_FROM_N)
 def test_lobe_with_in_shader_coefficients_matches_float64(evaluator, gl, name):
     lobe_spec = shader_lobe(name)
-    call = _coefficient_call(name).replace("(n", "(p.y", 1).replace(", k)", ", 4.0)")
+    call = from_n_call(name).replace("(n", "(p.y", 1).replace(", k)", ", 4.0)")
     fragment = (
-        "#version 330 core\n" + library_source([lobe_spec.key]) + "\n" + _needed_from_n([_coefficient_call(name)])
+        "#version 330 core\n" + library_source([lobe_spec.key]) + "\n" + from_n_library([from_n_call(name)])
         + "\nuniform sampler2D u_x;\nout float result;\nvoid main() {\n"
         "    vec2 p = texelFetch(u_x, ivec2(gl_FragCoord.xy), 0).rg;\n"
         f"    result = {lobe_spec.function}(p.x, {call});\n}}\n"

@@ -20,7 +20,7 @@ import pytest
 from cubicbrdf import lobe
 from cubicbrdf.coefficients import POLY8_POLYNOMIALS, poly8_coefficients
 from cubicbrdf.glsl import glsl_source, library_source
-from cubicbrdf.glsl.brdf_explorer import _needed_from_n, from_n_source
+from cubicbrdf.glsl.in_shader import from_n_library, from_n_source
 from cubicbrdf.glsl.device import GLLobeEvaluator
 from cubicbrdf.lobes.poly8 import poly8_lobe, poly8_support
 
@@ -159,7 +159,7 @@ def test_the_glsl_from_n_constants_are_poly8_polynomials():
 
 
 # ------------------------------------------------------------ on the GL device
-_FROM_N = "\n" + _needed_from_n(["cubicbrdf_poly8_from_n(n)"])  # with the cubicbrdf_gap it calls
+_FROM_N = "\n" + from_n_library(["cubicbrdf_poly8_from_n(n)"])  # with the cubicbrdf_gap it calls
 @pytest.fixture(scope="module")
 def evaluator(gl_context):
     with GLLobeEvaluator(gl_context) as ev:

@@ -62,7 +62,7 @@ import numpy as np
 
 from ._checks import as_cosine, as_exponent, check_choice
 from .coefficients import split_gap, split_point
-from .lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name
+from .lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name, resolve_model
 
 __all__ = [
     "EPICENTRE_MODELS",
@@ -112,8 +112,6 @@ FLOAT16_MODELS = _float16_models()
 """Models evaluated in float16 (tag ``float16``, and ``MODEL:monomial`` for tag ``float16_monomial``);
 ``exact`` is the floor set by float16 rounding itself."""
 
-_DEFAULTS = {"epicentre": lambda: models_tagged("epicentre"), "tail": lambda: models_tagged("tail"),
-             "whole_lobe": lambda: models_tagged("whole_lobe"), "float16": _float16_models}
 
 TAIL_BANDS = ((0.42, 0.5), (0.37, 0.42), (0.27, 0.37), (0.1, 0.27), (0.01, 0.1))
 """Tail bands (lo, hi) on the lobe value: the paper's three, then two further out."""
@@ -291,12 +289,6 @@ def _maximise(objective: Objective, points: np.ndarray, n: np.ndarray, grid: Gri
 
 
 # ----------------------------------------------------------------------------- models and errors
-def _model_spec(model: str):
-    method, options = parse_model_name(model)
-    spec = LOBE_METHODS[method]
-    return spec, spec.resolve_options(options)
-
-
 def _evaluator(model: str, derivative: bool = False,
                clamp: bool = True) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """The model's numpy evaluator (its :class:`~cubicbrdf.lobes.LobeModel` ``value``), options bound.
@@ -307,7 +299,7 @@ def _evaluator(model: str, derivative: bool = False,
     ``clamp=False`` skips the clamp of x to [0, 1] (to show what the formula
     gives beyond 90 degrees).
     """
-    spec, options = _model_spec(model)
+    spec, options = resolve_model(model)
     func = spec.derivative if derivative else spec.value
     if not clamp:
         return lambda x, n: func(np.asarray(x, dtype=np.float64), as_exponent(n), **options)
@@ -316,8 +308,8 @@ def _evaluator(model: str, derivative: bool = False,
 
 def _check_models(models: Sequence[str] | None, default: str) -> tuple[str, ...]:
     """Model names in their one spelling (``MODEL`` or ``MODEL:FORM``); None: the registry's models for ``default``."""
-    if models is None:
-        return _DEFAULTS[default]()
+    if models is None:  # read when called: models registered after import take part
+        return _float16_models() if default == "float16" else models_tagged(default)
     if isinstance(models, str):
         raise TypeError(f"models must be a sequence of model names, got the string {models!r}")
     return tuple(model_key(*parse_model_name(name)) for name in models)

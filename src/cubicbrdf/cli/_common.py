@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import math
 import re
 from typing import Any
 
-__all__ = ["Parser", "UsageError", "model_spec", "number", "positive_number"]
+__all__ = ["Parser", "UsageError", "model_spec", "number"]
 
 # Negative numbers argparse should take as values, not options: -1, -.5, -1e-3, -inf, -nan.
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
@@ -37,16 +36,6 @@ def number(text: str) -> float:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
-
-
-def positive_number(option: str, low: float, high: float) -> Any:
-    """argparse type: a finite number in ``[low, high]``, the option and bad text named."""
-    def parse(text: str) -> float:
-        value = number(text)
-        if not (math.isfinite(value) and low <= value <= high):
-            raise argparse.ArgumentTypeError(f"{option} must be within [{low:g}, {high:g}], got {text!r}")
-        return value
-    return parse
 
 
 def model_spec(text: str, where: str) -> tuple[str, dict[str, Any]]:

@@ -170,10 +170,6 @@ class Outputs:
         return final
 
     # -- writing --------------------------------------------------------------------------------------
-    def temporary(self, final: Path) -> Path:
-        """The temporary file that stands for ``final`` until the commit."""
-        return self._entries[final].tmp
-
     def write(self, final: Path, write: Callable[[Path], object]) -> Path:
         """Run ``write(tmp)`` for the reserved output ``final``.
 

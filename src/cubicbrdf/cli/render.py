@@ -258,7 +258,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
                  frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
-    from ..render.comparison import compare_models, turntable
+    from ..render.comparison import compare_models, scene_for_model, turntable
+    from ..render.gl import time_frames
     from ..render.comparison import model_label as _label
     from ..render.limits import check_render_exponents
     from ..render.scene import check_size
@@ -305,9 +306,7 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
             times, metrics = result.render_ms, result.metrics
             bench = None
             if args.benchmark:
-                model, model_options = shown[0]
-                bench = _benchmark(backend, scene.with_overrides(model, args.n, **(model_options if model else {})),
-                                   width, height, args.benchmark)
+                bench = time_frames(backend, scene_for_model(scene, shown[0], args.n), width, height, args.benchmark)
                 bench["cold_ms"] = times[_label(*shown[0])]  # its first render above: compiles, uploads
             out.write(output_target, _png_writer(result.image))
             for path, label in float_targets:
@@ -344,13 +343,6 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
         print(f"against exact (tone map {tonemap}, exposure {exposure:g}):")
         print(_metrics_table(metrics))
     return 0
-
-
-def _benchmark(backend, scene, width: int, height: int, frames: int) -> dict[str, float]:
-    from ..render.gl import time_frames
-
-    # time_frames only calls .render(scene, width, height): the CPU backend times the same way
-    return time_frames(backend.renderer if backend.renderer is not None else backend, scene, width, height, frames)
 
 
 def _run(args: argparse.Namespace) -> int:

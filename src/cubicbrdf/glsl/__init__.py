@@ -220,6 +220,12 @@ _OPS = re.compile(r"^// ops: (?P<ops>[^(\n]*).*\nfloat (?P<fn>\w+)\(", re.M)
 
 
 def _all_operation_counts() -> dict[str, dict[str, int]]:
+    return _operation_counts_at(_registry_version())
+
+
+@cache
+def _operation_counts_at(version: int) -> dict[str, dict[str, int]]:
+    """The ``// ops:`` annotations of every registered GLSL file (parsed once per registry version)."""
     counts = {}
     for file in dict.fromkeys(model.glsl for model in registry().values()):
         for m in _OPS.finditer(glsl_source(file)):

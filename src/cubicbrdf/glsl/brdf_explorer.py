@@ -24,9 +24,9 @@ from importlib import resources
 from string import Template
 
 from .._checks import normalise_name
-from ..coefficients import POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
 from ..lobes import LOBE_METHODS, get_model
-from . import glsl_source, library_source, shader_lobe
+from . import library_source, shader_lobe
+from .in_shader import from_n_call, from_n_library, from_n_source  # noqa: F401 - from_n_source re-exported
 
 __all__ = ["BRDF_EXPLORER_MODELS", "RESERVED_NAMES", "brdf_explorer_models", "brdf_file", "from_n_source", "parse_brdf"]
 
@@ -45,55 +45,6 @@ BRDF_EXPLORER_MODELS = brdf_explorer_models()
 """The built-in models of the ``model="all"`` file (:func:`brdf_explorer_models` at import)."""
 
 
-def from_n_source() -> str:
-    """from_n.glsl with the fitted constants (rational4's, poly8's) filled in from their one definition."""
-    values = {f"{name}{j}": repr(float(p)) for name, poly in zip("abc", RATIONAL4_POLYNOMIALS)
-              for j, p in enumerate(poly)}
-    values.update({f"p{name}{j}": repr(float(p)) for name, poly in zip("abc", POLY8_POLYNOMIALS)
-                   for j, p in enumerate(poly)})
-    return Template(glsl_source("from_n")).substitute(values)
-
-
-def _from_n_blocks() -> dict[str, str]:
-    """from_n.glsl split into its functions: name -> source."""
-    blocks = {}
-    for block in re.split(r"\n\s*\n", from_n_source()):
-        m = re.search(r"^\w+ (cubicbrdf_\w+)\(", block, re.M)
-        if m:
-            blocks[m.group(1)] = block.strip()
-    return blocks
-
-
-def _coefficient_call(method: str) -> str:
-    """``from_n(n[, option...])``: a preset's fixed options as literals, free ones as sliders of that name."""
-    model = get_model(method)
-    spec = model.shader()
-    if not spec.from_n:
-        raise ValueError(f"model {model.name!r} has no in-shader from_n function; BRDF Explorer cannot use it")
-    extra = [repr(float(model.fixed[name])) if name in model.fixed else name
-             for name in (*model.fixed, *model.options) if name != "form"]
-    return f"{spec.from_n}({', '.join(['n', *extra])})"
-
-
-def _needed_from_n(calls: list[str]) -> str:
-    blocks = _from_n_blocks()
-    wanted: list[str] = []
-
-    def visit(name: str) -> None:
-        if name in wanted:
-            return
-        for other in blocks:
-            if other != name and re.search(rf"\b{other}\(", blocks[name]):
-                visit(other)
-        wanted.append(name)
-
-    for call in calls:
-        name = call.split("(")[0]
-        if name in blocks:  # a model registered from outside has its from_n in its own GLSL file
-            visit(name)
-    return "\n\n".join(blocks[name] for name in wanted)
-
-
 def brdf_file(model: str = "combined") -> str:
     """The text of a ``.brdf`` file for one model, or for ``"all"`` with a model selector.
 
@@ -107,7 +58,7 @@ def brdf_file(model: str = "combined") -> str:
     """
     methods = list(brdf_explorer_models()) if normalise_name(model, "model") == "all" else [get_model(model).name]
     lobes = [shader_lobe(m) for m in methods]
-    calls = [_coefficient_call(m) for m in methods]
+    calls = [from_n_call(m) for m in methods]
     params = ["float n 1 1000 100", "bool useApproximation 1", "color specColor 1 1 1"]
     if len(methods) > 1:
         params.insert(1, f"float model 0 {len(methods) - 1} {methods.index('combined')}")
@@ -124,7 +75,7 @@ def brdf_file(model: str = "combined") -> str:
     keys = [lobe.key for lobe in lobes]  # library_source adds the files combined.glsl calls
     selector = "\n    int m = int(model + 0.5);" if len(methods) > 1 else ""
     template = resources.files(__package__).joinpath("templates", "brdf_explorer.glsl.tmpl").read_text()
-    shader = Template(template).substitute(library=library_source(keys), from_n=_needed_from_n(calls), legend=legend,
+    shader = Template(template).substitute(library=library_source(keys), from_n=from_n_library(calls), legend=legend,
                                            selector=selector, approx=approx).rstrip("\n")
     text = "analytic\n\n::begin parameters\n" + "\n".join(params) + "\n::end parameters\n\n"
     text += "::begin shader\n" + shader + "\n::end shader\n"

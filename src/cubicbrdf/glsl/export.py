@@ -89,10 +89,10 @@ def table_source(dialect: str, structs: tuple[str, ...] = tuple(_TABLE_FIELDS), 
 
 def _from_n_for(keys: list[str]) -> str:
     """The in-shader coefficient functions (``from_n``) of the stable forms among ``keys``, with what they call."""
-    from .brdf_explorer import _coefficient_call, _needed_from_n
+    from .in_shader import from_n_call, from_n_library
 
-    methods = [key for key in keys if ":" not in key and SHADER_LOBES[key].file and get_model(key).shader().from_n]
-    return _needed_from_n([_coefficient_call(m) for m in methods])
+    methods = [key for key in keys if ":" not in key and get_model(key).shader().from_n]
+    return from_n_library([from_n_call(m) for m in methods])
 
 
 def _library(keys: list[str], dialect: str, table: bool) -> str:

@@ -175,11 +175,8 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
         models = getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ())
         if not models:
             raise ValueError(f"{str(path)!r} declares neither MODEL nor MODELS")
-        taken = [m.name for m in models if isinstance(m, LobeModel) and m.name in LOBE_METHODS]
-        if taken and not replace:  # all or none: check every model before registering any
-            raise ValueError(f"{str(path)!r}: a model named {taken[0]!r} is already registered")
         registered: list[LobeModel] = []
-        try:
+        try:  # all or none: a model that cannot be registered takes the ones before it out again
             for model in models:
                 registered.append(register(model, replace=replace))
         except BaseException:

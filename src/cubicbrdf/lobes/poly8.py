@@ -36,8 +36,9 @@ from ..coefficients import Poly8, poly8_coefficients
 __all__ = ["poly8_lobe", "poly8_lobe_derivative", "poly8_support"]
 
 
-def _terms(x: np.ndarray, n: np.ndarray):
-    inv_s, a, b, c = (to_dtype(v, x.dtype) for v in poly8_coefficients(n))
+def _terms(x: np.ndarray, n: np.ndarray, coefficients: Poly8 | None = None):
+    record = poly8_coefficients(n) if coefficients is None else coefficients
+    inv_s, a, b, c = (to_dtype(v, x.dtype) for v in record)
     t = (1 - x) * inv_s
     with np.errstate(over="ignore"):  # P -> -inf far past the support: max(0, P) = 0 there
         p = np.maximum(1 + t * (a + t * (b + t * c)), 0)  # NaN stays NaN
@@ -138,6 +139,7 @@ def poly8_support(n: Any) -> Any:
     (0.4647, 0.0, True)
     """
     n = as_exponent(n)
+    coefficients = poly8_coefficients(n)  # once: the bisection only moves x
     lo = np.zeros(n.shape)
     hi = np.ones(n.shape)
     for _ in range(1100):  # halving, then ulp steps near 0: at most ~1075 to meet in adjacent doubles
@@ -145,7 +147,7 @@ def poly8_support(n: Any) -> Any:
         done = (mid <= lo) | (mid >= hi)
         if np.all(done):
             break
-        zero = _terms(mid, n)[-1] == 0  # max(0, P) == 0, the lobe's own float64 P
+        zero = _terms(mid, n, coefficients)[-1] == 0  # max(0, P) == 0, the lobe's own float64 P
         lo = np.where(zero & ~done, mid, lo)
         hi = np.where(~zero & ~done, mid, hi)
     return lo[()] if lo.ndim == 0 else lo

@@ -15,7 +15,7 @@ scene's own materials. The reference is ``exact`` (:math:`x^n`, the same
 cosine), rendered first whenever there is something to compare.
 
 Public objects: :class:`Backend`, :func:`open_backend`, :class:`Comparison`,
-:func:`compare_models`, :func:`turntable`, :func:`model_label`.
+:func:`compare_models`, :func:`turntable`, :func:`model_label`, :func:`scene_for_model`.
 """
 
 from __future__ import annotations
@@ -30,10 +30,10 @@ import numpy as np
 from ..lobes import model_key, parse_model_name
 from .compare import compose_grid, difference_map, image_metrics, nice_ceiling
 from .context import GLUnavailableError
-from .limits import check_render_exponents
 from .tonemap import to_srgb8
 
-__all__ = ["BACKENDS", "Backend", "Comparison", "compare_models", "model_label", "open_backend", "turntable"]
+__all__ = ["BACKENDS", "Backend", "Comparison", "compare_models", "model_label", "open_backend", "scene_for_model",
+           "turntable"]
 
 BACKENDS = ("auto", "gl", "cpu")
 REFERENCE = ("exact", {})
@@ -228,9 +228,11 @@ def _plan(models: Sequence[Any], reference: bool) -> tuple[list[ModelSpec], list
     return shown, rendered, panels
 
 
-def _scene_for(scene: Any, spec: ModelSpec, n: float | None, camera: Any = None) -> Any:
-    model, options = spec
-    s = scene.with_overrides(model, n, **options) if model is not None else scene.with_overrides(None, n)
+def scene_for_model(scene: Any, model: Any, n: float | None = None, camera: Any = None) -> Any:
+    """``scene`` with every object on ``model`` (as :func:`compare_models` takes it; None keeps the
+    materials), exponent ``n`` (None keeps each material's) and, optionally, another camera."""
+    name, options = _spec(model)
+    s = scene.with_overrides(name, n, **options)
     return s if camera is None else s.with_camera(camera)
 
 
@@ -262,15 +264,14 @@ def compare_models(scene: Any, models: Sequence[Any], *, backend: Backend, width
     -------
     Comparison
     """
-    shown, rendered, panels = _plan(models, reference)
-    check_render_exponents(scene.with_overrides(None, n))
+    shown, rendered, panels = _plan(models, reference)  # exponents beyond MAX_RENDER_N: the renderers refuse
     tonemap = scene.tonemap if tonemap is None else tonemap
     exposure = scene.exposure if exposure is None else exposure
     linear, times = {}, {}
     for spec in rendered:
         label = model_label(*spec)
         t0 = time.perf_counter()
-        linear[label] = backend.render(_scene_for(scene, spec, n, camera), width, height)
+        linear[label] = backend.render(scene_for_model(scene, spec, n, camera), width, height)
         times[label] = (time.perf_counter() - t0) * 1e3
     images8 = {label: to_srgb8(img, tonemap, exposure) for label, img in linear.items()}
     differences, metrics = {}, {}

@@ -139,8 +139,7 @@ def _grid_faces(rows: int, cols: int, offset: int = 0) -> np.ndarray:
 def _orient_and_clean(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray, face_n: np.ndarray | None = None) -> Mesh:
     """Drop zero-area triangles and wind every triangle counter-clockwise about its normals."""
     if face_n is None:
-        p = positions[faces]
-        face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        face_n = _face_normals(positions, faces)
     area2 = np.sqrt(np.einsum("ij,ij->i", face_n, face_n))
     scale = np.max(np.ptp(positions, axis=0)) ** 2
     keep = area2 > 1e-12 * scale

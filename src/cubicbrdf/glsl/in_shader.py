@@ -1,0 +1,73 @@
+"""In-shader coefficients: each model's ``from_n`` functions of ``glsl/from_n.glsl``, for hosts without
+float64 coefficients (BRDF Explorer files) and for exponents that vary per pixel (every library export).
+
+The file's fitted constants (``rational4``'s, ``poly8``'s) are filled in from
+their one definition in :mod:`cubicbrdf.coefficients`.
+
+Public objects: :func:`from_n_source`, :func:`from_n_call`, :func:`from_n_library`.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+from string import Template
+
+from ..coefficients import POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
+from ..lobes import get_model
+from . import glsl_source
+
+__all__ = ["from_n_call", "from_n_library", "from_n_source"]
+
+
+@cache
+def from_n_source() -> str:
+    """from_n.glsl with the fitted constants (rational4's, poly8's) filled in from their one definition."""
+    values = {f"{name}{j}": repr(float(p)) for name, poly in zip("abc", RATIONAL4_POLYNOMIALS)
+              for j, p in enumerate(poly)}
+    values.update({f"p{name}{j}": repr(float(p)) for name, poly in zip("abc", POLY8_POLYNOMIALS)
+                   for j, p in enumerate(poly)})
+    return Template(glsl_source("from_n")).substitute(values)
+
+
+@cache
+def _from_n_blocks() -> dict[str, str]:
+    """from_n.glsl split into its functions: name -> source."""
+    blocks = {}
+    for block in re.split(r"\n\s*\n", from_n_source()):
+        m = re.search(r"^\w+ (cubicbrdf_\w+)\(", block, re.M)
+        if m:
+            blocks[m.group(1)] = block.strip()
+    return blocks
+
+
+def from_n_call(method: str) -> str:
+    """``from_n(n[, option...])``: a preset's fixed options as literals, free ones as variables of that name
+    (BRDF Explorer's sliders, a shader's own parameters)."""
+    model = get_model(method)
+    spec = model.shader()
+    if not spec.from_n:
+        raise ValueError(f"model {model.name!r} has no in-shader from_n function (coefficients from the host only)")
+    extra = [repr(float(model.fixed[name])) if name in model.fixed else name
+             for name in (*model.fixed, *model.options) if name != "form"]
+    return f"{spec.from_n}({', '.join(['n', *extra])})"
+
+
+def from_n_library(calls: list[str]) -> str:
+    """The from_n.glsl functions the ``calls`` (``from_n_call`` texts) need, each once, callees first."""
+    blocks = _from_n_blocks()
+    wanted: list[str] = []
+
+    def visit(name: str) -> None:
+        if name in wanted:
+            return
+        for other in blocks:
+            if other != name and re.search(rf"\b{other}\(", blocks[name]):
+                visit(other)
+        wanted.append(name)
+
+    for call in calls:
+        name = call.split("(")[0]
+        if name in blocks:  # a model registered from outside has its from_n in its own GLSL file
+            visit(name)
+    return "\n\n".join(blocks[name] for name in wanted)
