@@ -4,7 +4,7 @@
 
 The site is the one ``cubicbrdf explore`` serves (cubicbrdf.explorer.page.site_files), on the
 package's own server on a free loopback port, shown in Debian's chromium through Playwright with
-the flags of FACTS.md (tests/_browser.py), at 1280 x 800, the top of the page (controls, views,
+the flags of tests/_browser.py, at 1280 x 800, the top of the page (controls, views,
 numbers).
 """
 

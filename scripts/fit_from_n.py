@@ -1,4 +1,4 @@
-"""Fit the transcendental-free in-shader coefficients (``from_n``) in u = 1/n (issue 11; docs/shaders.md).
+"""Fit the transcendental-free in-shader coefficients (``from_n``) in u = 1/n(docs/shaders.md).
 
 Every stable coefficient of the paper's cubic and tail, and the gap s of
 rational4 and poly8, is an entire function of u = 1/n on [0, 1] (n >= 1):

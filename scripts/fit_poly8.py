@@ -1,4 +1,4 @@
-"""Derive the coefficients of the ``poly8`` lobe (project issue 16): no division, no transcendental.
+"""Derive the coefficients of the ``poly8`` lobe: no division, no transcendental.
 
     f(x) = x max(0, P(t))^8,   P(t) = 1 + t (a + t (b + t c)),   t = (1 - x) / s,   s = 1 - 0.5^(1/n)
 

@@ -5,7 +5,7 @@
 1. For 120 log-spaced n in [1, 1000] (and n = 1e7, the large-n limit where
    x^n -> 2^-t), fit (a, b, c) to x^n by minimising the L12 norm of the
    error envelope  max(|f - x^n| / 0.01, [epicentre] |f - x^n| / x^n / 0.006),
-   i.e. both targets of issue 7 weighted by their bounds (continuation in n,
+   i.e. both accuracy targets (1 % whole lobe, 0.6 % epicentre) weighted by their bounds (continuation in n,
    Nelder-Mead).
 2. Fit each coefficient as (1/2 - s) * (p0 + p1 s + p2 s^2 + p3 s^3): a
    closed form in s that vanishes at n = 1 (s = 1/2), where f = x exactly.

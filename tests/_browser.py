@@ -1,7 +1,7 @@
 """Browser test support: Debian's chromium driven by Playwright, and a loopback static server.
 
 Chromium is Debian's (/usr/bin/chromium, installed by scripts/bootstrap), never a browser that
-``playwright install`` downloads. The flags are the ones FACTS.md checked on these machines:
+``playwright install`` downloads. The flags are the ones checked on these machines (Debian 12, chromium 156):
 WebGL2 through ANGLE/SwiftShader, and no background networking (the machine has no network).
 Outside CI a missing chromium or playwright skips; in CI it fails (tests/_support.require).
 """

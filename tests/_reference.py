@@ -18,7 +18,7 @@ def mp_split(n):
 
 
 def mp_paper_cubic(n):
-    """The paper's a, b, c, d (PAPER.md), evaluated at 50 digits."""
+    """The paper's a, b, c, d (Romanyuk et al. 2023), evaluated at 50 digits."""
     n = mpmath.mpf(n)
     q, _ = mp_split(n)
     den = 2 * q**2 * (q - 1) ** 2
@@ -57,7 +57,7 @@ def mp_reference(method, x, n, k=4):
         t = (1 - x) / s
         return x / (1 + a * t + b * t**2 + c * t**3) ** 4
     if method == "poly8":
-        # x max(0, 1 + a t + b t^2 + c t^3)^8, t = (1 - x)/s (project issue 16), coefficients
+        # x max(0, 1 + a t + b t^2 + c t^3)^8, t = (1 - x)/s, coefficients
         # from the fitted constants (their definition), evaluated here at 50 digits
         from cubicbrdf.coefficients import POLY8_POLYNOMIALS
 
@@ -81,7 +81,7 @@ def mp_reference(method, x, n, k=4):
 
 
 def np_paper_cubic(x, n):
-    """The paper's a x^3 + b x^2 + c x with a, b as printed (PAPER.md), float64 (fine for small n)."""
+    """The paper's a x^3 + b x^2 + c x with a, b as printed (Romanyuk et al. 2023), float64 (fine for small n)."""
     q = 0.5 ** (1.0 / n)
     den = 2 * q**2 * (q - 1) ** 2
     a = (n * q - n + 2 * q**2 - 2 * q + 1) / den

@@ -10,7 +10,7 @@ import pytest
 
 from _support import require as _require
 
-# Mitsuba's llvm variants need Debian's libllvm19 on these CPUs (FACTS.md); Dr.Jit reads the variable when its
+# Mitsuba's llvm variants need Debian's libllvm19 on these CPUs; Dr.Jit reads the variable when its
 # LLVM backend starts, so it is set here, for the whole session, before any test touches Mitsuba.
 os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1")
 

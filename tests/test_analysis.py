@@ -1,7 +1,7 @@
 """The accuracy analysis and ``cubicbrdf analyze``: brute force, convergence, JSON shape, CLI.
 
 The brute-force references below are written here from the published
-formulas (PAPER.md, Schlick 1994, ...), in plain numpy on dense grids, so
+formulas (Romanyuk et al. 2023, Schlick 1994, ...), in plain numpy on dense grids, so
 they share neither the library's lobe code nor its maximiser.
 """
 

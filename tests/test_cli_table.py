@@ -106,7 +106,7 @@ CASES = [
     (["bench", "--size", "0"], 2, ["--size", "0"]),
     (["bench", "--size", "1e3"], 2, ["--size", "'1e3'"]),
     (["bench", "--size", str(2**29)], 2, ["--size", str(2**29)]),
-    (["bench", "--only", "cuda"], 2, ["--only", "'cuda'"]),  # gpu is a part (issue 14); cuda is not
+    (["bench", "--only", "cuda"], 2, ["--only", "'cuda'"]),  # gpu is a part; cuda is not
     (["bench", "--models", "combined,phong"], 2, ["--models", "'phong'"]),
     (["bench", "--only", "cpu", "--json", "{d}"], 2, ["--json", "is a directory"]),
     # options the asked parts do not read were ignored

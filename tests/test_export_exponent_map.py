@@ -1,4 +1,4 @@
-"""The example shader's per-fragment exponent (issue 11): n from a roughness or gloss map, coefficients from n
+"""The example shader's per-fragment exponent: n from a roughness or gloss map, coefficients from n
 in the shader. Compiled in every dialect for every model with in-shader coefficients, and run on the GL device
 against numpy's shading with the convention's n."""
 

@@ -1,4 +1,4 @@
-"""In-shader coefficients (``from_n``), for exponents that vary per pixel (issue 11).
+"""In-shader coefficients (``from_n``), for exponents that vary per pixel.
 
 Every export carries them; none calls a transcendental function (polynomials in u = 1/n,
 cubicbrdf.coefficients.FROM_N_POLYNOMIALS). With them each stable lobe stays within 2e-6 of the

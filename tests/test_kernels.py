@@ -135,7 +135,7 @@ def test_parallel_loop_agrees_with_serial_loop(method, options, dtype, rng):
     _assert_close(big, lobe(x, 25.0, method, backend="numpy", **options), method, dtype)
 
 
-# ---------------------------------------------------------------- an exponent per element (issue 11)
+# ---------------------------------------------------------------- an exponent per element
 def _pairs(rng, size=1 << 18):
     """(x, n) float32 pairs: n log-uniform on [1, 1e5], x uniform or 1 - 10^-U(1, 7) (near 1)."""
     n = np.exp(rng.uniform(0, np.log(1e5), size)).astype(np.float32)

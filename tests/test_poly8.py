@@ -1,4 +1,4 @@
-"""poly8, x max(0, P(t))^8 (project issue 16): its goals, monotonicity and no re-rise, support, from_n on the GL device.
+"""poly8, x max(0, P(t))^8: its goals, monotonicity and no re-rise, support, from_n on the GL device.
 
 Grids (coarser than scripts/fit_poly8.py's report, which uses 3255 n with
 20002 x each and refined maxima):

@@ -1,4 +1,4 @@
-"""Exponent maps in the renderers (issue 11): PNG decoding, patterns, bilinear sampling, texture coordinates of
+"""Exponent maps in the renderers: PNG decoding, patterns, bilinear sampling, texture coordinates of
 every shape, scene files, the highlight following the map on the CPU and on GL, GL against the CPU on a mapped
 sphere, and the metrics JSON."""
 

@@ -44,11 +44,11 @@ SPECULAR = (0.9, 0.6, 0.3)
 EXPONENTS = (7.0, 100.0)
 MAP_RED = (64, 160)  # shininess map texels: left (u < 1/4) and right (1/4 < u < 1/2) of the front
 EPS_POW = 2e-4
-"""Relative error allowed for three.js's stock pow(dotNH, n) on SwiftShader (FACTS.md: ~1e-4)."""
+"""Relative error allowed for three.js's stock pow(dotNH, n) on SwiftShader (measured: ~1e-4)."""
 EPS_X = 4 * 2.0 ** -24
 """dotNH as the shader computes it against the read-back normal (float32, a few roundings)."""
 EPS_LOBE = 2e-6
-"""A stable lobe with in-shader from_n in float32 (issue 11: within 2e-6 of float64)."""
+"""A stable lobe with in-shader from_n in float32 (within 2e-6 of float64)."""
 
 HARNESS = """
 import * as THREE from 'three';
@@ -290,7 +290,7 @@ def test_patched_minus_stock_is_threejs_brdf_with_the_model(rendered, model, n):
 
 
 EPS_TRIG_LOBE = 2e-3
-"""A lobe built on GLSL's atan and cos (power-k) on SwiftShader: within ~1.4e-3 of numpy (FACTS.md)."""
+"""A lobe built on GLSL's atan and cos (power-k) on SwiftShader: within ~1.4e-3 of numpy."""
 
 
 @pytest.mark.slow

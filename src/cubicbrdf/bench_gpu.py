@@ -452,7 +452,7 @@ def bench_gpu(config: GPUBenchConfig | None = None, cupy: Any = None) -> dict[st
     Parameters
     ----------
     config : GPUBenchConfig, optional
-        Sizes, repetitions, exponents and models (defaults: the issue's 2**26 values, 64 lights).
+        Sizes, repetitions, exponents and models (defaults: 2**26 values, 64 lights).
     cupy : module, optional
         CuPy (imported when None).
 

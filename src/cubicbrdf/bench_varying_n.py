@@ -1,4 +1,4 @@
-"""Benchmarks where the exponent varies per pixel or per value (gloss maps; issue 11), behind ``cubicbrdf bench``.
+"""Benchmarks where the exponent varies per pixel or per value (gloss maps), behind ``cubicbrdf bench``.
 
 Three measurements, each as ratios measured side by side in one run:
 

@@ -342,7 +342,7 @@ POLY8_POLYNOMIALS = (
 )
 """Constants p_0..p_5 of each poly8 coefficient, ``(1/2 - s) * (p_0 + p_1 s + ... + p_5 s^5)``.
 
-Fitted by ``scripts/fit_poly8.py`` (project issue 16): minimax of the two goals
+Fitted by ``scripts/fit_poly8.py``: minimax of the two goals
 (whole lobe 1/255, epicentre relative 0.2 %) held to each exponent's own
 per-n optimum, with b^2 <= 0.9 * 3ac imposed (so P' < 0 for every t). The
 error figures of the method are measured with these constants."""

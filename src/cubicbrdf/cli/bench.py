@@ -88,7 +88,7 @@ def _ratio(value: float | None) -> str:
 
 
 def _varying_n_report(doc: dict[str, Any]) -> list[str]:
-    """The exponent-per-pixel parts (issue 11): GL per fragment, CPU per element, beside a busy process."""
+    """The exponent-per-pixel parts: GL per fragment, CPU per element, beside a busy process."""
     lines: list[str] = []
     if "gl_per_fragment_n" in doc:
         part = doc["gl_per_fragment_n"]

@@ -281,7 +281,7 @@ def _check_physical_options(args: argparse.Namespace) -> None:
         import mitsuba  # noqa: F401
     except ImportError:
         raise UsageError("cubicbrdf render: --backend mitsuba needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from None
-    # Dr.Jit's LLVM backend (llvm_ad_rgb) needs a libLLVM it can use; Debian 12's libllvm19 (FACTS.md). The CLI,
+    # Dr.Jit's LLVM backend (llvm_ad_rgb) needs a libLLVM it can use; Debian 12's libllvm19. The CLI,
     # not the library, points the process at it, unless the user already has.
     from ..integrations.mitsuba import LIBLLVM_HINT
 

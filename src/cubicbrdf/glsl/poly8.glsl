@@ -1,5 +1,5 @@
 // cubicbrdf: poly8, the whole lobe with no division and no transcendental
-// function (project issue 16): f = x max(0, P(t))^8, P = 1 + t (a + t (b + t c)),
+// function: f = x max(0, P(t))^8, P = 1 + t (a + t (b + t c)),
 // t = (1 - x) / s. P is strictly decreasing in t (a < 0, c < 0, b^2 < 3ac), so
 // the lobe is exactly 0 past P's one root and never rises again.
 // Coefficients: cubicbrdf.coefficients.poly8_coefficients (scripts/fit_poly8.py).

@@ -71,7 +71,7 @@ PLUGIN = "cubicbrdf"
 """The name the BSDF is registered under."""
 
 LIBLLVM_HINT = "/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1"
-"""Debian 12's libllvm19, the libLLVM Dr.Jit's LLVM backend works with on these CPUs (FACTS.md)."""
+"""Debian 12's libllvm19, the libLLVM Dr.Jit's LLVM backend works with on these CPUs."""
 
 _SYMBOLIC = ("SymbolicCalls", "SymbolicLoops", "SymbolicConditionals")
 

@@ -1,4 +1,4 @@
-r"""``poly8``: the whole lobe with no division and no transcendental function (project issue 16).
+r"""``poly8``: the whole lobe with no division and no transcendental function.
 
 .. math::
 
@@ -81,7 +81,7 @@ def poly8_lobe(x: Any, n: Any) -> Any:
 
     References
     ----------
-    cubicbrdf, project issue 16 and scripts/fit_poly8.py; like rational4 it
+    cubicbrdf, scripts/fit_poly8.py; like rational4 it
     replaces the two pieces of Romanyuk et al. (2023),
     doi:10.31649/1681-7893-2023-46-2-37-43.
 
@@ -154,7 +154,7 @@ def poly8_support(n: Any) -> Any:
 
 
 MODEL = LobeModel(
-    "poly8", _value, _derivative, "x max(0,P(t))^8, division-free", "cubicbrdf, project issue 16",
+    "poly8", _value, _derivative, "x max(0,P(t))^8, division-free", "cubicbrdf (scripts/fit_poly8.py)",
     shaders={"": shader_spec("cubicbrdf_poly8", "CubicbrdfPoly8", lambda n, **_: poly8_coefficients(n),
                              Poly8, "cubicbrdf_poly8_from_n", support="cubicbrdf_poly8_support")},
     glsl="poly8", kernel="poly8",
