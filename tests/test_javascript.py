@@ -53,6 +53,36 @@ def test_one_model_carries_the_reference():
     assert "cubicbrdf_combined(" not in text
 
 
+def test_default_export_holds_every_model_and_names_the_recommended_one(tmp_path):
+    """`export --format javascript` with no --model: every model, DEFAULT_MODEL the recommended one."""
+    from cubicbrdf.cli import main
+
+    out = tmp_path / "cubicbrdf.js"
+    assert main(["export", "--format", "javascript", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text == javascript_module("all")
+    assert re.findall(r"^  (\w+): Object\.freeze\(\{$", text, re.M) == WITH_FROM_N
+    assert f'export const DEFAULT_MODEL = "{cubicbrdf.RECOMMENDED_METHOD}";' in text
+    assert 'export const DEFAULT_MODEL = "rational4";' in javascript_module("rational4")
+
+
+def test_every_model_has_a_colour_of_its_own():
+    """The registry's colours (figures, the explorer's swatches and curves, MODELS[name].colour) are unique
+    per model; a form with a colour of its own (combined:monomial) differs from every model's too."""
+    from matplotlib.colors import to_hex
+
+    colours = {}
+    for name, model in registry().items():
+        colours[name] = to_hex(model.colour())
+        for form, colour in model.colours.items():
+            if form not in ("", "stable"):
+                colours[f"{name}:{form}"] = to_hex(colour)
+    shared = {c: [k for k, v in colours.items() if v == c] for c in colours.values()}
+    assert all(len(keys) == 1 for keys in shared.values()), {c: k for c, k in shared.items() if len(k) > 1}
+    text = javascript_module()
+    assert sorted(re.findall(r'colour: "(#[0-9a-f]{6})"', text)) == sorted(colours[m] for m in WITH_FROM_N)
+
+
 def test_bad_model_names_are_errors():
     with pytest.raises(ValueError, match="unknown method 'phong'"):
         javascript_module("phong")

@@ -28,6 +28,7 @@ import pytest
 
 import cubicbrdf
 from cubicbrdf.explorer.threejs import EXPECTED_POW, THREE_RELEASE, threejs_module
+from cubicbrdf.cli import main
 from cubicbrdf.glsl import glsl_source
 
 from _browser import browser, static_server  # noqa: F401  (pytest fixture)
@@ -148,6 +149,54 @@ window.runAll = function (exponents, mapRed) {
   out.errors.null_settings = error(() => patch.patchPhongMaterial(phong(30), null));
   out.errors.null_options = error(() => patch.setModel(m, 'power_k', null));
   out.models = Object.keys(patch.MODELS);
+  out.defaultModel = patch.DEFAULT_MODEL;
+  out.caseErrors = {};
+  const attempt = (name, f) => { try { f(); } catch (e) { out.caseErrors[name] = `${e.name}: ${e.message}`; } };
+  // the default export's default model, and poly8 asked for by name
+  attempt('default', () => {
+    out.images.default_25 = render(patch.patchPhongMaterial(phong(25)));
+    out.images.poly8_by_name_25 = render(patch.patchPhongMaterial(phong(25), { model: 'poly8' }));
+  });
+  // a user's onBeforeCompile set after patching runs and keeps the patch (here: halves the colour)
+  const hooked = patch.patchPhongMaterial(phong(100), { model: 'rational4' });
+  out.userCompiles = 0;
+  hooked.onBeforeCompile = (shader) => {
+    out.userCompiles += 1;
+    shader.fragmentShader = shader.fragmentShader.replace('#include <dithering_fragment>', '#include <dithering_fragment>\\ngl_FragColor.rgb *= 0.5;');
+  };
+  out.images.user_hook_rational4_100 = render(hooked);
+  // one user cache key on two materials with different models: two programs
+  out.userKeys = 0;
+  const keyed = (model) => {
+    const m = patch.patchPhongMaterial(phong(100), { model });
+    m.customProgramCacheKey = () => { out.userKeys += 1; return 'mine'; };
+    return m;
+  };
+  out.images.user_key_combined_100 = render(keyed('combined'));
+  out.images.user_key_rational4_100 = render(keyed('rational4'));
+  // shininess set directly outside the models' domain (n >= 1): three.js's own shading, and back
+  attempt('direct', () => {
+    const direct = patch.patchPhongMaterial(phong(25), { model: 'poly8' });
+    for (const n of [0, 0.5]) {
+      direct.shininess = n;
+      out.images[`direct_${n}`] = render(direct);
+      out.images[`stock_${n}`] = render(phong(n));
+    }
+    direct.shininess = 25;
+    out.images.direct_back_25 = render(direct);
+  });
+  // copy() and clone() carry the patch; the copy's settings are its own
+  attempt('copy', () => {
+    const source = patch.patchPhongMaterial(phong(100), { model: 'rational4' });
+    const copied = new THREE.MeshPhongMaterial().copy(source);
+    out.images.copy_rational4_100 = render(copied);
+    out.images.clone_rational4_100 = render(source.clone());
+    patch.setModel(copied, 'combined');
+    out.images.copy_then_combined_100 = render(copied);
+    out.images.source_after_copy_100 = render(source);
+  });
+  out.errors.bad_hook = error(() => { hooked.onBeforeCompile = null; });
+  out.errors.bad_key = error(() => { hooked.customProgramCacheKey = 'mine'; });
   return out;
 };
 // a perspective camera and a PointLight with three.js's decay (1 / d^2): V, L and the falloff per pixel
@@ -190,7 +239,8 @@ def _image(text: str) -> np.ndarray:
 def rendered(browser, tmp_path_factory):  # noqa: F811
     root = tmp_path_factory.mktemp("threejs")
     os.symlink(VENDOR, root / "three")
-    (root / "cubicbrdf-threejs.js").write_text(threejs_module())
+    # the module as `cubicbrdf export --format threejs` writes it with no --model
+    assert main(["export", "--format", "threejs", "-o", str(root / "cubicbrdf-threejs.js")]) == 0
     (root / "harness.js").write_text(HARNESS % {
         "size": SIZE, "light": ", ".join(map(str, LIGHT)), "diffuse": list(DIFFUSE), "specular": list(SPECULAR),
         "fov": FOV, "point": ", ".join(map(str, POINT)), "point_intensity": POINT_INTENSITY})
@@ -397,6 +447,71 @@ def test_loud_failures(rendered):
     assert errors["null_options"] == "TypeError: model 'power_k': options must be an object, got null"
 
 
+@pytest.mark.slow
+def test_default_export_holds_every_model_and_shades_with_the_recommended_one(rendered):
+    """`export --format threejs` with no --model: every model, DEFAULT_MODEL the recommended one (poly8)."""
+    recommended = cubicbrdf.RECOMMENDED_METHOD
+    assert "default" not in rendered["caseErrors"], rendered["caseErrors"]
+    assert rendered["defaultModel"] == recommended
+    assert rendered["models"] == [name for name, m in cubicbrdf.LOBE_METHODS.items() if m.shader().from_n]
+    predicted, tolerance, mask = _predicted_and_tolerance(rendered, recommended, 25.0, "stock_25")
+    assert np.abs(predicted).max() > 1e-4  # poly8 differs measurably from pow at n = 25
+    for key in ("default_25", "poly8_by_name_25"):
+        difference = (rendered["images"][key] - rendered["images"]["stock_25"])[..., :3]
+        assert np.all(np.abs(difference[mask] - predicted) <= tolerance), key
+    combined, _, _ = _predicted_and_tolerance(rendered, "combined", 25.0, "stock_25")
+    difference = (rendered["images"]["default_25"] - rendered["images"]["stock_25"])[..., :3]
+    assert not np.all(np.abs(difference[mask] - combined) <= tolerance)  # not the paper's lobe
+
+
+@pytest.mark.slow
+def test_a_user_onbeforecompile_set_after_patching_is_chained(rendered):
+    """The user's hook (halving the colour) runs, and the patch (rational4) still shades."""
+    images = rendered["images"]
+    assert rendered["userCompiles"] >= 1
+    patched = images["rational4_100"]
+    assert np.abs(patched - images["stock_100"]).max() > 1e-3  # rational4 is visible at n = 100
+    np.testing.assert_allclose(images["user_hook_rational4_100"][..., :3], 0.5 * patched[..., :3], rtol=0, atol=1e-6)
+
+
+@pytest.mark.slow
+def test_a_user_cache_key_keeps_materials_of_different_models_apart(rendered):
+    """Two patched materials whose customProgramCacheKey returns the same text: each its own model."""
+    images = rendered["images"]
+    assert rendered["userKeys"] >= 2  # the user's key is asked for (and combined with the patch's)
+    assert np.abs(images["combined_100"] - images["rational4_100"]).max() > 1e-2
+    np.testing.assert_allclose(images["user_key_combined_100"], images["combined_100"], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(images["user_key_rational4_100"], images["rational4_100"], rtol=0, atol=1e-6)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [0, 0.5])
+def test_shininess_set_directly_below_one_shades_as_stock(rendered, n):
+    """material.shininess = 0 (pow(x, 0) = 1) or 0.5 on a patched material: three.js's own pixels."""
+    images = rendered["images"]
+    assert "direct" not in rendered["caseErrors"], rendered["caseErrors"]
+    assert np.array_equal(images[f"direct_{n:g}"], images[f"stock_{n:g}"])
+    assert np.abs(images["stock_0"] - images["stock_25"]).max() > 0.1  # n = 0 looks different from 25
+    # and back in the domain, the model again (as freshly patched at n = 25)
+    np.testing.assert_allclose(images["direct_back_25"], images["every_poly8"], rtol=0, atol=1e-6)
+
+
+@pytest.mark.slow
+def test_copy_and_clone_carry_the_patch(rendered):
+    images = rendered["images"]
+    assert "copy" not in rendered["caseErrors"], rendered["caseErrors"]
+    for key in ("copy_rational4_100", "clone_rational4_100", "source_after_copy_100"):
+        np.testing.assert_allclose(images[key], images["rational4_100"], rtol=0, atol=1e-6, err_msg=key)
+    # setModel on the copy changes the copy only
+    np.testing.assert_allclose(images["copy_then_combined_100"], images["combined_100"], rtol=0, atol=1e-6)
+
+
+@pytest.mark.slow
+def test_hooks_of_a_patched_material_refuse_what_is_not_a_function(rendered):
+    assert rendered["errors"]["bad_hook"] == "TypeError: material.onBeforeCompile must be a function, got null"
+    assert rendered["errors"]["bad_key"] == "TypeError: material.customProgramCacheKey must be a function, got mine"
+
+
 def test_module_injects_the_glsl_es_export_of_each_model():
     from cubicbrdf.glsl.export import export_source
 
@@ -418,12 +533,20 @@ def test_module_injects_the_glsl_es_export_of_each_model():
 
 
 def test_cli_export_threejs(tmp_path, capsys):
-    from cubicbrdf.cli import main
-
     out = tmp_path / "patch.js"
     assert main(["export", "--model", "combined", "--format", "threejs", "-o", str(out)]) == 0
     assert out.read_text() == threejs_module("combined")
+    default = tmp_path / "default.js"
+    assert main(["export", "--format", "threejs", "-o", str(default)]) == 0  # no --model: every model
+    assert default.read_text() == threejs_module("all")
     bad = tmp_path / "bad.js"
     assert main(["export", "--format", "threejs", "--table", "-o", str(bad)]) == 2
     assert "format 'threejs' computes its coefficients from n; it takes no table" in capsys.readouterr().err
     assert not bad.exists()
+    # --help says what the default is
+    with pytest.raises(SystemExit) as exit_info:
+        main(["export", "--help"])
+    assert exit_info.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert (f"(default: 'all' for javascript and threejs, whose DEFAULT_MODEL is then the recommended model, "
+            f"{cubicbrdf.RECOMMENDED_METHOD}; 'combined' for the other formats)") in text

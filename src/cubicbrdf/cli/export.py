@@ -10,12 +10,18 @@ from pathlib import Path
 from .._checks import normalise_name
 from ..conventions import EXPONENT_CONVENTIONS
 from ..glsl.export import EXPORT_FORMATS, export_source
-from ..lobes import LOBE_METHODS, get_model
+from ..lobes import LOBE_METHODS, RECOMMENDED_METHOD, get_model
 from ._common import UsageError
 from ._outputs import Outputs
 
 
+_EVERY_MODEL_BY_DEFAULT = ("javascript", "threejs")
+"""Formats whose default --model is 'all': an ES module picks its model at run time (DEFAULT_MODEL)."""
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
+    if args.model is None:
+        args.model = "all" if args.format in _EVERY_MODEL_BY_DEFAULT else "combined"
     if normalise_name(args.model, "model") != "all":
         try:
             get_model(args.model)
@@ -40,7 +46,10 @@ def _cmd_export(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``export`` subcommand."""
     p = sub.add_parser("export", help="export lobe models as shader code, C, JSON, a BRDF Explorer file or JavaScript")
-    p.add_argument("--model", default="combined", help=f"a lobe method ({', '.join(LOBE_METHODS)}) or 'all'")
+    p.add_argument("--model", default=None,
+                   help=f"a lobe method ({', '.join(LOBE_METHODS)}) or 'all' (default: 'all' for javascript and "
+                        f"threejs, whose DEFAULT_MODEL is then the recommended model, {RECOMMENDED_METHOD}; "
+                        "'combined' for the other formats)")
     p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
     p.add_argument("--shader", action="store_true", help="a complete fragment shader instead of a library")

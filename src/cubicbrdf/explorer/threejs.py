@@ -51,8 +51,8 @@ import re
 from ..conventions import CONVENTION_FUNCTIONS
 from ..glsl.export import export_source
 from ..glsl.in_shader import from_n_call, from_n_options
-from ..glsl.javascript import models_with_from_n
-from ..lobes import RECOMMENDED_METHOD, registry
+from ..glsl.javascript import default_model, models_with_from_n
+from ..lobes import registry
 
 __all__ = ["THREE_RELEASE", "threejs_module"]
 
@@ -160,6 +160,11 @@ function stateOf(material) {
   return state;
 }
 
+// The models' exponents are n >= 1 (finite): outside, with no shininess map, the material compiles
+// three.js's own shader, so material.shininess = 0 (pow(x, 0) = 1) shades exactly as stock.
+const inDomain = (n) => Number.isFinite(n) && n >= 1;
+const shadesStock = (state) => state.uniforms.cubicbrdfShininessMap.value === null && !inDomain(state.shininess);
+
 function fragmentShader(source, state) {
   const map = state.uniforms.cubicbrdfShininessMap.value !== null;
   const options = Object.keys(MODELS[state.model].options).map((k) => `uniform float cubicbrdf_option_${k};\n`);
@@ -184,6 +189,95 @@ function vertexShader(source, state) {
   const out = replaceOnce(source, "#include <uv_vertex>", "#include <uv_vertex>\nvCubicbrdfUv = uv;",
                           "MeshPhongMaterial's vertex shader");
   return "varying vec2 vCubicbrdfUv;\n" + out;
+}
+
+function checkHook(name, fn) {
+  if (typeof fn !== "function") throw new TypeError(`material.${name} must be a function, got ${String(fn)}`);
+  return fn;
+}
+
+// three.js's own customProgramCacheKey (Material's): the topmost definition on the prototype chain
+function baseCacheKey(material) {
+  let base = null;
+  for (let p = material; p; p = Object.getPrototypeOf(p)) {
+    if (Object.hasOwn(p, "customProgramCacheKey")) base = p.customProgramCacheKey;
+  }
+  return base;
+}
+
+// The patch owns material.onBeforeCompile and material.customProgramCacheKey (accessors): what a user
+// assigns to them is kept and chained, so a hook set after patching runs too and never drops the patch.
+// material.shininess becomes an accessor as well: crossing the models' domain recompiles once.
+function install(material, state) {
+  const compile = function (shader, renderer) {
+    state.userCompile.call(this, shader, renderer);
+    if (shadesStock(state)) return;
+    shader.fragmentShader = fragmentShader(shader.fragmentShader, state);
+    shader.vertexShader = vertexShader(shader.vertexShader, state);
+    Object.assign(shader.uniforms, state.uniforms);
+  };
+  const cacheKey = function () {
+    // the user's key, or three.js's default one (the text of the user's onBeforeCompile)
+    const user = state.userCacheKey === null ? state.userCompile.toString() : String(state.userCacheKey.call(this));
+    const map = state.uniforms.cubicbrdfShininessMap.value !== null ? state.convention : "none";
+    return `${user}|cubicbrdf:${shadesStock(state) ? "stock" : state.model}:map=${map}`;
+  };
+  const base = baseCacheKey(material);
+  const own = material.customProgramCacheKey;
+  state.userCompile = checkHook("onBeforeCompile", material.onBeforeCompile);
+  state.userCacheKey = own === base ? null : checkHook("customProgramCacheKey", own);
+  state.shininess = material.shininess;
+  Object.defineProperty(material, "onBeforeCompile", {
+    configurable: true, enumerable: true,
+    get: () => compile,
+    set: (fn) => { state.userCompile = checkHook("onBeforeCompile", fn); },
+  });
+  Object.defineProperty(material, "customProgramCacheKey", {
+    configurable: true, enumerable: true,
+    get: () => cacheKey,
+    set: (fn) => { state.userCacheKey = fn === base ? null : checkHook("customProgramCacheKey", fn); },
+  });
+  Object.defineProperty(material, "shininess", {
+    configurable: true, enumerable: true,
+    get: () => state.shininess,
+    set(value) {
+      const before = shadesStock(state);
+      state.shininess = value;
+      if (shadesStock(state) !== before) this.needsUpdate = true;
+    },
+  });
+}
+
+// material.copy(source) (and so clone()) carries a patched source's patch: three.js's copy leaves
+// onBeforeCompile behind, so MeshPhongMaterial.prototype.copy is wrapped once, on the first patch;
+// an unpatched source is copied exactly as before.
+let copyWrapped = false;
+function wrapCopy() {
+  if (copyWrapped) return;
+  copyWrapped = true;
+  const stockCopy = MeshPhongMaterial.prototype.copy;
+  MeshPhongMaterial.prototype.copy = function copy(source) {
+    stockCopy.call(this, source);
+    const from = STATES.get(source);
+    if (from && source !== this) {
+      apply(this, { model: from.model, convention: from.convention, options: { ...from.options },
+                    map: from.uniforms.cubicbrdfShininessMap.value });
+    }
+    return this;
+  };
+}
+
+function apply(material, { model, convention, options, map }) {
+  let state = STATES.get(material);
+  if (!state) {
+    state = { uniforms: { cubicbrdfShininessMap: { value: null } } };
+    install(material, state);
+    STATES.set(material, state);
+  }
+  Object.assign(state, { model, convention, options });
+  state.uniforms.cubicbrdfShininessMap.value = map;
+  setOptionUniforms(state);
+  material.needsUpdate = true;
 }
 
 /**
@@ -217,30 +311,9 @@ export function patchPhongMaterial(material, settings = {}) {
   checkConvention(shininessMapConvention);
   const resolved = checkOptions(model, options);
   checkChunks(shininessMap !== null);
-  const previous = STATES.get(material);
-  const state = previous || {
-    model, convention: shininessMapConvention, options: resolved,
-    uniforms: { cubicbrdfShininessMap: { value: null } },
-    userCompile: material.onBeforeCompile, userCacheKey: material.customProgramCacheKey,
-  };
-  Object.assign(state, { model, convention: shininessMapConvention, options: resolved });
-  state.uniforms.cubicbrdfShininessMap.value = shininessMap;
-  setOptionUniforms(state);
-  STATES.set(material, state);
+  wrapCopy();
+  apply(material, { model, convention: shininessMapConvention, options: resolved, map: shininessMap });
   material.shininess = exponent;
-  if (!previous) {
-    material.onBeforeCompile = function (shader, renderer) {
-      state.userCompile.call(this, shader, renderer);
-      shader.fragmentShader = fragmentShader(shader.fragmentShader, state);
-      shader.vertexShader = vertexShader(shader.vertexShader, state);
-      Object.assign(shader.uniforms, state.uniforms);
-    };
-    material.customProgramCacheKey = function () {
-      const map = state.uniforms.cubicbrdfShininessMap.value !== null ? state.convention : "none";
-      return `${state.userCacheKey.call(this)}|cubicbrdf:${state.model}:map=${map}`;
-    };
-  }
-  material.needsUpdate = true;
   return material;
 }
 
@@ -310,7 +383,7 @@ def threejs_module(model: str = "all") -> str:
     Examples
     --------
     >>> src = threejs_module("combined")
-    >>> "import { REVISION, ShaderChunk } from 'three';" in src
+    >>> "import { MeshPhongMaterial, REVISION, ShaderChunk } from 'three';" in src
     True
     >>> "export function patchPhongMaterial(material, settings = {})" in src
     True
@@ -318,7 +391,7 @@ def threejs_module(model: str = "all") -> str:
     True
     """
     names = models_with_from_n(model, "the three.js patch (coefficients computed in the shader)")
-    default = RECOMMENDED_METHOD if RECOMMENDED_METHOD in names else names[-1]
+    default = default_model(model)  # the recommended model, read in one place
     models = {name: {"name": name, "label": registry()[name].label,
                      "options": from_n_options(name)}
               for name in names}
@@ -333,7 +406,7 @@ def threejs_module(model: str = "all") -> str:
         "// Generated by cubicbrdf (cubicbrdf.explorer.threejs, `cubicbrdf export --format threejs`) from the\n"
         "// package's GLSL ES export; do not edit. three.js's D normalisation, F_Schlick and G = 0.25 stay;\n"
         "// only pow( dotNH, shininess ) in D_BlinnPhong becomes the model's lobe, coefficients from n in the shader.\n"
-        "import { REVISION, ShaderChunk } from 'three';\n\n"
+        "import { MeshPhongMaterial, REVISION, ShaderChunk } from 'three';\n\n"
         f"export const THREE_RELEASE = {json.dumps(THREE_RELEASE)};\n"
         f"const EXPECTED_POW = {json.dumps(EXPECTED_POW)};\n"
         f"const EXPECTED_SHININESS = {json.dumps(EXPECTED_SHININESS)};\n\n"

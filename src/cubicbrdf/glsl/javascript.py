@@ -26,9 +26,11 @@ either translates faithfully or not at all.
 ``MODELS``, the registry's models (each with an in-shader ``from_n``) with
 their label, options, operation counts, reference, colour and
 ``evaluate(x, n[, options])`` = the lobe at cosine x for exponent n, its
-coefficients computed by the translated ``from_n``.
+coefficients computed by the translated ``from_n``; and ``DEFAULT_MODEL``
+(:func:`default_model`: the recommended model in a module of every model).
 
-Public objects: :func:`to_javascript`, :func:`javascript_module`, :func:`models_with_from_n`.
+Public objects: :func:`to_javascript`, :func:`javascript_module`, :func:`models_with_from_n`,
+:func:`default_model`.
 """
 
 from __future__ import annotations
@@ -36,12 +38,12 @@ from __future__ import annotations
 import json
 import re
 from .._checks import normalise_name
-from ..lobes import get_model, registry
+from ..lobes import RECOMMENDED_METHOD, get_model, registry
 from . import library_source, operation_counts
 from .in_shader import from_n_call, from_n_library, from_n_operation_counts, from_n_options
 from .translate import _code_only, _rename, _rename_two_argument_atan
 
-__all__ = ["javascript_module", "models_with_from_n", "to_javascript"]
+__all__ = ["default_model", "javascript_module", "models_with_from_n", "to_javascript"]
 
 _MATH = {name: f"Math.{name}" for name in
          ("max", "min", "pow", "exp", "log", "log2", "sqrt", "cos", "sin", "tan", "asin", "acos", "abs",
@@ -175,6 +177,25 @@ def models_with_from_n(model: str = "all", what: str = "the JavaScript module") 
     return [m for m in with_from_n if m == name or "reference" in registry()[m].tags]
 
 
+def default_model(model: str = "all") -> str:
+    """The model an ES module made for ``model`` uses when none is asked for (its ``DEFAULT_MODEL``).
+
+    For ``"all"`` the registry's recommended model (:data:`cubicbrdf.RECOMMENDED_METHOD`), else the
+    one model the module was made for; the JavaScript module and the three.js patch both read it here.
+
+    Examples
+    --------
+    >>> from cubicbrdf import RECOMMENDED_METHOD
+    >>> default_model() == RECOMMENDED_METHOD
+    True
+    >>> default_model("rational4")
+    'rational4'
+    """
+    names = models_with_from_n(model)
+    chosen = RECOMMENDED_METHOD if normalise_name(model, "model") == "all" else get_model(model).name
+    return chosen if chosen in names else names[0]
+
+
 def _from_n_ops(name: str) -> dict[str, int] | None:
     """The ``// ops:`` counts of the model's from_n in from_n.glsl; None for a from_n defined elsewhere
     (a model registered from outside, whose file carries no such line)."""
@@ -300,6 +321,8 @@ def javascript_module(model: str = "all") -> str:
         "// GLSL built-ins without a Math equivalent\n"
         f"{helper_lines}\n\n{_RUNTIME}\n{code}\n\n"
         "/** The models, in registry order: label, options, operation counts, evaluate(x, n[, options]). */\n"
-        f"export const MODELS = Object.freeze({{\n{entries},\n}});\n"
+        f"export const MODELS = Object.freeze({{\n{entries},\n}});\n\n"
+        "/** The model to use when none is chosen: the recommended one (or the one this module was made for). */\n"
+        f"export const DEFAULT_MODEL = {json.dumps(default_model(model))};\n"
     )
 

@@ -176,7 +176,7 @@ def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, c
 
 _PRESET_TAGS = frozenset({"epicentre", "whole_lobe", "float16", "error_plots", "demo"})
 MODELS = (
-    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "tab:olive", 20),
+    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "goldenrod", 20),
     *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour, 20 + i)
       for i, (k, colour) in enumerate(((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive")), start=1)),
 )
