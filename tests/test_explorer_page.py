@@ -257,9 +257,95 @@ def test_permalink_restores_the_state_and_the_light_can_be_dragged(page, site_ur
     other.wait_for_function("window.cubicbrdfExplorer.state.models.join() === 'cubic'")
     problems = other.inner_text("#problems")
     assert "n must be a number in [1, 10000], got 'abc'" in problems and "unknown models nosuch" in problems
-    assert other.evaluate("window.cubicbrdfExplorer.state.n") == after["n"]  # the bad n changed nothing
+    assert other.evaluate("window.cubicbrdfExplorer.state.n") == 25  # the bad n takes the default
     other.context.close()
     assert errors == [] and page.errors == []
+
+
+@pytest.fixture(scope="module")
+def explorer(browser, site_url):  # noqa: F811
+    """One explorer page for the small interaction tests below (each sets the hash it needs)."""
+    context = browser.new_context(viewport={"width": 1280, "height": 800},
+                                  permissions=["clipboard-read", "clipboard-write"])
+    pg = context.new_page()
+    pg.errors = []
+    pg.on("console", lambda msg: pg.errors.append(f"console.{msg.type}: {msg.text}") if msg.type == "error" else None)
+    pg.on("pageerror", lambda exc: pg.errors.append(f"pageerror: {exc}"))
+    open_page(pg, site_url, "#n=25&models=poly8")
+    yield pg
+    context.close()
+
+
+def set_hash(pg, fragment: str, ready: str) -> None:
+    """Edit the URL's hash (no reload) and wait until the page shows ``ready`` (a JS condition)."""
+    pg.evaluate("(h) => { location.hash = h; }", fragment)
+    pg.wait_for_function(ready)
+    settle(pg)
+
+
+@pytest.mark.slow
+def test_plot_drag_zoom_changes_the_x_range_and_a_double_click_resets_it(explorer):
+    set_hash(explorer, "#n=25&models=poly8", "window.cubicbrdfExplorer.state.n === 25")
+    for plot in ("lobe", "log"):
+        before = explorer.evaluate("window.cubicbrdfExplorer.plotRanges()")[plot]
+        box = explorer.locator(f"#plot-{plot} .u-over").bounding_box()
+        y = box["y"] + box["height"] / 2
+        explorer.mouse.move(box["x"] + 0.3 * box["width"], y)
+        explorer.mouse.down()
+        explorer.mouse.move(box["x"] + 0.6 * box["width"], y, steps=5)
+        explorer.mouse.up()
+        after = explorer.evaluate("window.cubicbrdfExplorer.plotRanges()")[plot]
+        span = before[1] - before[0]
+        assert before[0] == 0 and span > 0
+        assert after[0] == pytest.approx(before[0] + 0.3 * span, abs=0.03 * span), (plot, before, after)
+        assert after[1] == pytest.approx(before[0] + 0.6 * span, abs=0.03 * span), (plot, before, after)
+        explorer.mouse.dblclick(box["x"] + box["width"] / 2, y)
+        assert explorer.evaluate("window.cubicbrdfExplorer.plotRanges()")[plot] == before
+    assert explorer.errors == []
+
+
+@pytest.mark.slow
+def test_a_hash_edit_takes_the_defaults_for_what_it_leaves_out(explorer):
+    set_hash(explorer, "#n=50&models=poly8&light=-40,20&scene=torus&gain=6",
+             "window.cubicbrdfExplorer.state.n === 50")
+    assert explorer.evaluate("window.cubicbrdfExplorer.state")["light"] == {"azimuth": -40, "elevation": 20}
+    set_hash(explorer, "#n=30&models=cubic", "window.cubicbrdfExplorer.state.n === 30")
+    state = explorer.evaluate("window.cubicbrdfExplorer.state")
+    assert state == {"n": 30, "models": ["cubic"], "light": {"azimuth": 35, "elevation": 30}, "scene": "sphere", "gain": 4}
+    assert explorer.input_value("#light-azimuth") == "35" and explorer.input_value("#gain") == "4"
+    # a bad value takes the default too (and is reported)
+    set_hash(explorer, "#n=abc&models=cubic&gain=6", "window.cubicbrdfExplorer.state.gain === 6")
+    assert explorer.evaluate("window.cubicbrdfExplorer.state.n") == 25
+    assert explorer.errors == []
+
+
+@pytest.mark.slow
+def test_permalink_problems_are_shown_where_the_user_looks(explorer):
+    set_hash(explorer, "#n=25&models=poly8", "window.cubicbrdfExplorer.state.n === 25")
+    explorer.evaluate("window.scrollTo(0, document.body.scrollHeight)")  # the user is down at the plots
+    set_hash(explorer, "#n=25&models=poly8&gain=99", "!document.getElementById('problems').hidden")
+    assert "gain must be an integer in [0, 12], got '99'" in explorer.inner_text("#problems")
+    seen = explorer.evaluate("""() => {
+        const el = document.getElementById('problems'), r = el.getBoundingClientRect();
+        const hit = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);
+        return {top: r.top, bottom: r.bottom, height: r.height, view: innerHeight, hit: el.contains(hit)}; }""")
+    assert seen["height"] > 0 and 0 <= seen["top"] and seen["bottom"] <= 0.25 * seen["view"], seen  # at the top
+    assert seen["hit"], seen  # on top of whatever is under it
+    explorer.click("#problems-dismiss")
+    assert explorer.is_hidden("#problems")
+    set_hash(explorer, "#n=25&models=poly8", "document.getElementById('problems').hidden")
+
+
+@pytest.mark.slow
+def test_copied_reverts_to_copy(explorer):
+    set_hash(explorer, "#n=40&models=poly8", "window.cubicbrdfExplorer.state.n === 40")
+    explorer.click("#copy-permalink")
+    explorer.wait_for_function("document.getElementById('copy-permalink').textContent === 'Copied'", timeout=2000)
+    start = time.monotonic()
+    assert explorer.evaluate("navigator.clipboard.readText()") == explorer.url
+    explorer.wait_for_function("document.getElementById('copy-permalink').textContent === 'Copy'", timeout=5000)
+    assert time.monotonic() - start >= 1.0  # it said so long enough to be read (about 2 s)
+    assert explorer.errors == []
 
 
 # ----------------------------------------------------------------------------- the command line

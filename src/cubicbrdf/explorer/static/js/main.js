@@ -48,10 +48,12 @@ let state = defaultState(config.defaults, NAMES);
   showProblems(problems);
 }
 
+// what a permalink got wrong: a banner at the top of the page (sticky, so it is seen wherever the page is scrolled)
 function showProblems(problems) {
-  $('problems').textContent = problems.length ? `Permalink: ${problems.join('; ')}.` : '';
+  $('problems-text').textContent = problems.length ? `Permalink: ${problems.join('; ')}.` : '';
   $('problems').hidden = problems.length === 0;
 }
+$('problems-dismiss').addEventListener('click', () => { $('problems').hidden = true; });
 
 // ---------------------------------------------------------------------------- views
 let views;
@@ -164,7 +166,8 @@ function updateNumbers(errors) {
 }
 
 // ---------------------------------------------------------------------------- state -> page
-const api = { ready: false, models: NAMES, state: null, curves: null, errors: null, polar: null, views };
+const api = { ready: false, models: NAMES, state: null, curves: null, errors: null, polar: null, views,
+              plotRanges: () => plots.xRanges() };
 window.cubicbrdfExplorer = api;
 
 let cardsFor = null;
@@ -229,11 +232,18 @@ $('scene').addEventListener('change', () => update({ scene: $('scene').value }))
 $('light-azimuth').addEventListener('input', () => update({ light: { ...state.light, azimuth: Number($('light-azimuth').value) } }));
 $('light-elevation').addEventListener('input', () => update({ light: { ...state.light, elevation: Number($('light-elevation').value) } }));
 $('gain').addEventListener('input', () => update({ gain: Number($('gain').value) }));
+// the button says what happened for COPY_NOTE_MS, then is the Copy button again
+const COPY_NOTE_MS = 2000;
+let copyNote = null;
 $('copy-permalink').addEventListener('click', async () => {
-  try { await navigator.clipboard.writeText(location.href); $('copy-permalink').textContent = 'Copied'; } catch { $('copy-permalink').textContent = 'Select the link'; }
+  const button = $('copy-permalink');
+  try { await navigator.clipboard.writeText(location.href); button.textContent = 'Copied'; } catch { button.textContent = 'Select the link'; }
+  clearTimeout(copyNote);
+  copyNote = setTimeout(() => { button.textContent = 'Copy'; }, COPY_NOTE_MS);
 });
+// an edited hash is a permalink of its own: what it leaves out takes the default, not the previous value
 window.addEventListener('hashchange', () => {
-  const { state: restored, problems } = parseHash(location.hash, state, NAMES);
+  const { state: restored, problems } = parseHash(location.hash, defaultState(config.defaults, NAMES), NAMES);
   showProblems(problems);
   update(restored);
 });

@@ -66,7 +66,14 @@ export class Plots {
     const { width, height } = this.size;
     const series = seriesFor(names, this.colours, this.labels);
     const cursor = { sync: { key: SYNC.key } };
-    const narrowX = { time: false, range: () => [0, this.narrowEnd] };
+    // the x range: the plot's own span, or the span the user dragged (uPlot asks with the requested
+    // min/max: a zoom is a request inside the data; new data and a double-click ask for all of it)
+    const zoomable = (span) => (u, min, max) => {
+      const xs = u.data[0];
+      const all = min == null || max == null || !xs.length || (min <= xs[0] && max >= xs[xs.length - 1]);
+      return all ? span() : [min, max];
+    };
+    const narrowX = { time: false, range: zoomable(() => [0, this.narrowEnd]) };
     const axisX = { label: 'angle θ between N and H (degrees)' };
     const empty = [[], [], ...names.map(() => [])];
     this.plots = {
@@ -77,7 +84,7 @@ export class Plots {
       }, empty, this.el.lobe),
       log: new uPlot({
         title: 'lobe, log scale', width, height, cursor, series, legend: { show: false },
-        scales: { x: { time: false, range: [0, 90] }, y: { distr: 3, log: 10, range: decades } },
+        scales: { x: { time: false, range: zoomable(() => [0, 90]) }, y: { distr: 3, log: 10, range: decades } },
         axes: [axisX, { label: 'f', size: 60, ...everyDecade }],
       }, empty, this.el.log),
       error: new uPlot({
@@ -98,6 +105,11 @@ export class Plots {
       }, [null, ...['exact', ...names].map(() => [[], []])], this.el.polar),
     };
     this.names = names.slice();
+  }
+
+  // the x range each plot shows now, [min, max] (for tests and scripts)
+  xRanges() {
+    return Object.fromEntries(Object.entries(this.plots || {}).map(([k, p]) => [k, [p.scales.x.min, p.scales.x.max]]));
   }
 
   // redraw from the page's curves (curves.js) for these models
