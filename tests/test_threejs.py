@@ -165,6 +165,16 @@ window.runAll = function (exponents, mapRed) {
     shader.fragmentShader = shader.fragmentShader.replace('#include <dithering_fragment>', '#include <dithering_fragment>\\ngl_FragColor.rgb *= 0.5;');
   };
   out.images.user_hook_rational4_100 = render(hooked);
+  // the chaining idiom: a hook that calls the one it read from the material
+  attempt('chained', () => {
+    const chained = patch.patchPhongMaterial(phong(100), { model: 'rational4' });
+    const previous = chained.onBeforeCompile;
+    chained.onBeforeCompile = function (shader, renderer) {
+      previous.call(this, shader, renderer);
+      shader.fragmentShader = shader.fragmentShader.replace('#include <dithering_fragment>', '#include <dithering_fragment>\\ngl_FragColor.rgb *= 0.5;');
+    };
+    out.images.chained_hook_rational4_100 = render(chained);
+  });
   // one user cache key on two materials with different models: two programs
   out.userKeys = 0;
   const keyed = (model) => {
@@ -472,6 +482,9 @@ def test_a_user_onbeforecompile_set_after_patching_is_chained(rendered):
     patched = images["rational4_100"]
     assert np.abs(patched - images["stock_100"]).max() > 1e-3  # rational4 is visible at n = 100
     np.testing.assert_allclose(images["user_hook_rational4_100"][..., :3], 0.5 * patched[..., :3], rtol=0, atol=1e-6)
+    # a hook that calls the one it replaced (previous.call(this, shader, renderer)): patched once, then halved
+    assert "chained" not in rendered["caseErrors"], rendered["caseErrors"]
+    np.testing.assert_allclose(images["chained_hook_rational4_100"][..., :3], 0.5 * patched[..., :3], rtol=0, atol=1e-6)
 
 
 @pytest.mark.slow

@@ -17,8 +17,8 @@ once per fragment after three.js sets ``material.specularShininess`` (so the
 exponent may vary per pixel), not once per light. three.js's normalisation, Fresnel term,
 G, lights and everything else stay as they are.
 
-The module (imports only ``ShaderChunk`` and ``REVISION`` from the bare
-specifier ``'three'``, which an import map or a bundler resolves) exports:
+The module (imports only ``MeshPhongMaterial``, ``ShaderChunk`` and ``REVISION``
+from the bare specifier ``'three'``, which an import map or a bundler resolves) exports:
 
 - ``patchPhongMaterial(material, {model, exponent, shininessMap, shininessMapConvention, options} = {})``;
 - ``setModel(material, name[, options])``, ``setExponent(material, n)``,
@@ -39,6 +39,18 @@ for data textures).
 
 If three.js's chunks do not contain the text the patch replaces (another
 release), patching throws an Error that names the text and the releases.
+
+A patched material's ``onBeforeCompile`` and ``customProgramCacheKey``
+belong to the patch (accessors on the material): a function the user
+assigns to either, before or after patching, is kept and chained (the
+user's hook runs first, then the patch, once; the program key is the user's
+key, or three.js's default, joined with the model's). ``shininess`` is an
+accessor too: outside the models' domain (not finite, or below 1) and with
+no shininess map the material compiles three.js's own shader, so it shades
+exactly as stock (three.js's ``pow(x, max(shininess, 1e-4))``). ``copy()``
+and so ``clone()`` of a patched material carry the patch
+(``MeshPhongMaterial.prototype.copy`` is wrapped on the first patch; an
+unpatched source copies as before).
 
 Public objects: :func:`threejs_module`, :data:`THREE_RELEASE`.
 """
@@ -207,35 +219,40 @@ function baseCacheKey(material) {
 
 // The patch owns material.onBeforeCompile and material.customProgramCacheKey (accessors): what a user
 // assigns to them is kept and chained, so a hook set after patching runs too and never drops the patch.
+// Each assignment gets a wrapper of its own, so a user's hook may call the one it read before (the
+// usual chaining idiom); the patch is applied once per compile, after the user's hooks.
 // material.shininess becomes an accessor as well: crossing the models' domain recompiles once.
 function install(material, state) {
-  const compile = function (shader, renderer) {
-    state.userCompile.call(this, shader, renderer);
-    if (shadesStock(state)) return;
+  const applied = new WeakSet();  // the compile parameters already patched
+  const wrapCompile = (user) => function (shader, renderer) {
+    user.call(this, shader, renderer);
+    if (applied.has(shader) || shadesStock(state)) return;
+    applied.add(shader);
     shader.fragmentShader = fragmentShader(shader.fragmentShader, state);
     shader.vertexShader = vertexShader(shader.vertexShader, state);
     Object.assign(shader.uniforms, state.uniforms);
   };
-  const cacheKey = function () {
+  const wrapKey = (user) => function () {
     // the user's key, or three.js's default one (the text of the user's onBeforeCompile)
-    const user = state.userCacheKey === null ? state.userCompile.toString() : String(state.userCacheKey.call(this));
+    const mine = user === null ? state.userCompile.toString() : String(user.call(this));
     const map = state.uniforms.cubicbrdfShininessMap.value !== null ? state.convention : "none";
-    return `${user}|cubicbrdf:${shadesStock(state) ? "stock" : state.model}:map=${map}`;
+    return `${mine}|cubicbrdf:${shadesStock(state) ? "stock" : state.model}:map=${map}`;
   };
   const base = baseCacheKey(material);
   const own = material.customProgramCacheKey;
   state.userCompile = checkHook("onBeforeCompile", material.onBeforeCompile);
-  state.userCacheKey = own === base ? null : checkHook("customProgramCacheKey", own);
+  let compile = wrapCompile(state.userCompile);
+  let cacheKey = wrapKey(own === base ? null : checkHook("customProgramCacheKey", own));
   state.shininess = material.shininess;
   Object.defineProperty(material, "onBeforeCompile", {
     configurable: true, enumerable: true,
     get: () => compile,
-    set: (fn) => { state.userCompile = checkHook("onBeforeCompile", fn); },
+    set: (fn) => { state.userCompile = checkHook("onBeforeCompile", fn); compile = wrapCompile(fn); },
   });
   Object.defineProperty(material, "customProgramCacheKey", {
     configurable: true, enumerable: true,
     get: () => cacheKey,
-    set: (fn) => { state.userCacheKey = fn === base ? null : checkHook("customProgramCacheKey", fn); },
+    set: (fn) => { cacheKey = wrapKey(fn === base ? null : checkHook("customProgramCacheKey", fn)); },
   });
   Object.defineProperty(material, "shininess", {
     configurable: true, enumerable: true,
