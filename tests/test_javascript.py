@@ -61,7 +61,7 @@ def test_default_export_holds_every_model_and_names_the_recommended_one(tmp_path
     assert main(["export", "--format", "javascript", "-o", str(out)]) == 0
     text = out.read_text()
     assert text == javascript_module("all")
-    assert re.findall(r"^  (\w+): Object\.freeze\(\{$", text, re.M) == WITH_FROM_N
+    assert re.findall(r"^  (\w+): Object\.freeze\(\{$", text, re.MULTILINE) == WITH_FROM_N
     assert f'export const DEFAULT_MODEL = "{cubicbrdf.RECOMMENDED_METHOD}";' in text
     assert 'export const DEFAULT_MODEL = "rational4";' in javascript_module("rational4")
 

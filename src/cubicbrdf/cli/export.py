@@ -14,7 +14,6 @@ from ..lobes import LOBE_METHODS, RECOMMENDED_METHOD, get_model
 from ._common import UsageError
 from ._outputs import Outputs
 
-
 _EVERY_MODEL_BY_DEFAULT = ("javascript", "threejs")
 """Formats whose default --model is 'all': an ES module picks its model at run time (DEFAULT_MODEL)."""
 
