@@ -36,6 +36,7 @@ import functools
 import http.server
 import json
 import os
+import re
 import sys
 import tempfile
 import threading
@@ -264,7 +265,9 @@ def main(argv: list[str] | None = None) -> int:
                "timer": result["timer"], "summary": summary,
                "samples": {c: {m: [[round(a), round(b)] for a, b in pairs] for m, pairs in rows.items()}
                            for c, rows in result["samples"].items()}}  # ns; [stock, patched] per pair
-        args.json.write_text(json.dumps(doc, indent=1) + "\n")
+        text = json.dumps(doc, indent=1)
+        text = re.sub(r"\[\s+(\d+),\s+(\d+)\s+\]", r"[\1, \2]", text)  # one pair a line
+        args.json.write_text(text + "\n")
         print(f"wrote {args.json}", file=sys.stderr)
     return 0
 
