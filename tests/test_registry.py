@@ -182,7 +182,8 @@ def mypow(tmp_path):
     unregister("mypow")
     import sys
 
-    sys.modules.pop("mypow", None)
+    for name in [m for m in sys.modules if m.startswith("cubicbrdf.lobes._outside_mypow_")]:
+        sys.modules.pop(name)
 
 
 def test_a_model_from_outside_works_everywhere(mypow, tmp_path, tool, gl_context):
@@ -238,14 +239,21 @@ def test_register_model_refuses_bad_models(tmp_path):
         cubicbrdf.register_model(tmp_path / "missing.py")
 
 
+def _outside_modules():
+    import sys
+
+    return {name for name in sys.modules if name.startswith("cubicbrdf.lobes._outside_")}
+
+
 def test_register_model_leaves_nothing_behind_when_it_fails(tmp_path):
     import sys
 
     import json as json_module
 
+    before = _outside_modules()
     clash = tmp_path / "json.py"
     clash.write_text("x = 1\n")
-    with pytest.raises(ValueError, match="a module named 'json' is already imported"):
+    with pytest.raises(ValueError, match="declares neither MODEL nor MODELS"):
         cubicbrdf.register_model(clash)
     assert sys.modules["json"] is json_module and hasattr(json_module, "dumps")
     empty = tmp_path / "nomodel_here.py"
@@ -259,6 +267,80 @@ def test_register_model_leaves_nothing_behind_when_it_fails(tmp_path):
     with pytest.raises(ValueError, match="'schlick' is already registered"):
         cubicbrdf.register_model(two)
     assert "fresh_one" not in LOBE_METHODS and "two_models" not in sys.modules
+    assert _outside_modules() == before
+
+
+def test_a_failed_replace_restores_the_registry_exactly(tmp_path):
+    """A file that replaces a built-in and then fails puts the built-in back, in its place."""
+    before = list(LOBE_METHODS.items())
+    bad = tmp_path / "bad_replace.py"
+    bad.write_text("from dataclasses import replace\nfrom cubicbrdf import LOBE_METHODS\n"
+                   "MODELS = (replace(LOBE_METHODS['exact'], name='combined', label='mine'), 'not a model')\n")
+    with pytest.raises(TypeError, match="model must be a LobeModel, got str"):
+        cubicbrdf.register_model(bad, replace=True)
+    assert list(LOBE_METHODS.items()) == before
+    assert float(cubicbrdf.lobe(0.5, 25)) == float(cubicbrdf.combined_lobe(0.5, 25))
+    raises = tmp_path / "raises_late.py"  # the file's own code fails after a replacing registration
+    raises.write_text("from dataclasses import replace\nimport cubicbrdf\n"
+                      "cubicbrdf.register_model(replace(cubicbrdf.LOBE_METHODS['exact'], name='schlick'), replace=True)\n"
+                      "raise TypeError('broken model file')\n")
+    with pytest.raises(TypeError, match="broken model file"):
+        cubicbrdf.register_model(raises, replace=True)
+    assert list(LOBE_METHODS.items()) == before
+
+
+@pytest.mark.parametrize("stem", ["tomllib", "moderngl", "trimesh", "mitsuba", "cubicbrdf_shadow"])
+def test_a_model_file_shadows_no_module(tmp_path, stem):
+    """An outside model file is loaded under a private name: its stem never becomes a module."""
+    import sys
+
+    before = set(sys.modules)
+    path = tmp_path / f"{stem}.py"
+    path.write_text("from dataclasses import replace\nfrom cubicbrdf import LOBE_METHODS\n"
+                    f"MODEL = replace(LOBE_METHODS['exact'], name='shadow_test_{stem}')\nSEEN_AS = __name__\n")
+    (model,) = cubicbrdf.register_model(path)
+    (private,) = set(sys.modules) - before
+    try:
+        assert private.startswith(f"cubicbrdf.lobes._outside_{stem}_") and sys.modules[private].SEEN_AS == private
+        assert stem not in set(sys.modules) - before
+        assert not {m for m in set(sys.modules) - before if "." not in m}  # no new top-level module at all
+        if stem == "tomllib":  # what a shadowing file used to break
+            from cubicbrdf.render.scene import load_scene
+
+            scene_file = tmp_path / "s.toml"
+            scene_file.write_text('[camera]\neye = [0, 0, 4]\n[[objects]]\nshape = "sphere"\n'
+                                  'center = [0, 0, 0]\nradius = 1\n')
+            assert load_scene(scene_file).objects[0].shape.radius == 1.0
+    finally:
+        unregister(model.name)
+        sys.modules.pop(private, None)
+
+
+def test_a_kernel_named_by_the_file_stem_still_loads(mypow):
+    """The spelling before private module names (kernel = the file's stem) names the file's own module."""
+    assert mypow.kernel.startswith("cubicbrdf.lobes._outside_mypow_")
+    x = np.linspace(0, 1, 64)
+    np.testing.assert_allclose(cubicbrdf.lobe(x, 25.0, "mypow", backend="numba"), x ** 25, atol=1e-12)
+
+
+RESERVED = ["all", "constructor", "prototype", "__proto__", "toString", "hasOwnProperty", "_private", "two__words",
+            "trailing_", "9lives", "caf\u00e9", "with-dash", "with space", ""]
+
+
+@pytest.mark.parametrize("name", RESERVED)
+def test_reserved_and_non_plain_names_are_refused(name):
+    from dataclasses import replace
+
+    before = list(LOBE_METHODS.items())
+    if name in ("all", "constructor", "prototype"):
+        message = f"model name {name!r} is reserved (reserved: all, constructor, prototype)"
+    else:
+        message = ("model name must be lower-case ASCII letters, digits and single underscores between them, "
+                   f"starting with a letter (as 'my_pow2'), got {name!r}")
+    with pytest.raises(ValueError) as info:
+        cubicbrdf.register_model(replace(LOBE_METHODS["exact"], name=name))
+    assert str(info.value) == message
+    assert list(LOBE_METHODS.items()) == before
 
 
 def test_variant_spellings_normalise_to_one():

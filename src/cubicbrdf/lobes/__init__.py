@@ -21,11 +21,14 @@ evaluators here or (``backend=``) to the compiled kernels of
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import importlib
 import importlib.util
 import math
-import pkgutil
 import os
+import pkgutil
+import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -55,8 +58,9 @@ from .model import (
     parse_model_name,
     register,
     registry,
+    restore,
     shader_spec,
-    unregister,
+    snapshot,
     variants,
 )
 from .combined import combined_lobe, combined_lobe_derivative
@@ -130,6 +134,17 @@ the paper's combined lobe: 10 %) and 0.200 % relative in the epicentre
 noise). ``lobe()``'s default stays the paper's ``"combined"``."""
 
 
+def _private_module_name(path: Path) -> str:
+    """The module name an outside model file is loaded under: private to this package, one per file.
+
+    Never a top-level name, so that a file called ``tomllib.py`` or ``mitsuba.py`` cannot stand in for
+    the real module; the same file always gets the same name (numba's disk cache keys on it).
+    """
+    slug = re.sub(r"\W", "_", path.stem)
+    digest = hashlib.sha256(os.fsencode(path.resolve())).hexdigest()[:12]
+    return f"{__name__}._outside_{slug}_{digest}"
+
+
 def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = False) -> tuple[LobeModel, ...]:
     """Register a lobe model defined outside the package; it is then known to every tool.
 
@@ -139,8 +154,12 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
         A :class:`LobeModel`, or a Python file that declares ``MODEL`` (or
         ``MODELS``) as the package's own model modules do. The model's
         ``glsl`` is then a path to its GLSL file, and its ``kernel`` (if
-        any) the dotted name of an importable module with ``_value`` (a file
-        registered here is importable under its stem).
+        any) the dotted name of an importable module with ``_value``: for a
+        kernel in the file itself, ``__name__`` (or the file's stem).
+        The file is loaded as a private module of this package
+        (``cubicbrdf.lobes._outside_<stem>_<hash>``), never under its
+        stem, so a file named like another module (``tomllib.py``) shadows
+        nothing.
     replace : bool
         Replace a registered model of the same name instead of refusing it.
 
@@ -149,46 +168,51 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
     tuple of LobeModel
         The models registered.
 
+    Raises
+    ------
+    ValueError, TypeError
+        A file that is not a ``.py`` file, declares no model, or whose code
+        or models fail (the model file's own exception is raised as is); a
+        name that is taken (without ``replace``), reserved
+        (:data:`~cubicbrdf.lobes.model.RESERVED_NAMES`) or not a plain name
+        (:data:`~cubicbrdf.lobes.model.NAME_PATTERN`). All or nothing:
+        after any failure the registry is exactly as it was (a built-in
+        that a ``replace`` displaced is back) and no module is left behind.
+
     Examples
     --------
     See docs/adding-a-model.md; a model is::
 
         MODEL = LobeModel("mypow", value, derivative, "x^n via exp2", "my note",
                           shaders={"": shader_spec("mypow", "MypowStruct", coefficients, Record)},
-                          glsl="/path/to/mypow.glsl", kernel_reason="numpy only", tags={"whole_lobe"})
+                          glsl="/path/to/mypow.glsl", kernel=__name__, tags={"whole_lobe"})
     """
+    saved = snapshot()
     if isinstance(source, LobeModel):
         return (register(source, replace=replace),)
     path = Path(source)
     if path.suffix != ".py" or not path.is_file():
         raise ValueError(f"source must be a LobeModel or a .py file that declares MODEL, got {str(source)!r}")
-    name = path.stem
-    other = sys.modules.get(name)
-    if other is not None and Path(getattr(other, "__file__", "") or "").resolve() != path.resolve():
-        raise ValueError(f"{str(path)!r}: a module named {name!r} is already imported ({other!r}); "
-                         "rename the model file")
+    name = _private_module_name(path)
+    previous = sys.modules.get(name)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module  # importable by its stem: its kernel (and numba's cache) find it
+    sys.modules[name] = module  # importable by that name: its kernel (and numba's cache) find it
     try:
         spec.loader.exec_module(module)
         models = getattr(module, "MODELS", None) or ((module.MODEL,) if hasattr(module, "MODEL") else ())
         if not models:
             raise ValueError(f"{str(path)!r} declares neither MODEL nor MODELS")
-        registered: list[LobeModel] = []
-        try:  # all or none: a model that cannot be registered takes the ones before it out again
-            for model in models:
-                registered.append(register(model, replace=replace))
-        except BaseException:
-            for model in registered:
-                unregister(model.name)
-            raise
-        return tuple(registered)
-    except BaseException:
-        if other is None:
+        # a kernel named by the file's stem (the spelling before private names) is this module
+        models = [dataclasses.replace(m, kernel=name) if isinstance(m, LobeModel) and m.kernel == path.stem else m
+                  for m in models]
+        return tuple(register(model, replace=replace) for model in models)
+    except BaseException:  # all or none: the registry exactly as it was, replaced models included
+        restore(saved)
+        if previous is None:
             sys.modules.pop(name, None)
         else:
-            sys.modules[name] = other
+            sys.modules[name] = previous
         raise
 
 

@@ -27,6 +27,7 @@ everywhere; :func:`parse_model_name` is the one parser.
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -44,8 +45,13 @@ __all__ = [
     "model_key",
     "models_tagged",
     "parse_model_name",
+    "NAME_PATTERN",
+    "RESERVED_NAMES",
+    "check_model_name",
     "register",
     "registry",
+    "restore",
+    "snapshot",
     "variants",
 ]
 
@@ -205,6 +211,17 @@ def shader_spec(function: str, struct: str, coefficients: Callable[..., Any], re
 _REGISTRY: dict[str, LobeModel] = {}
 _VERSION = [0]
 
+NAME_PATTERN = re.compile(r"[a-z][a-z0-9]*(?:_[a-z0-9]+)*")
+"""A model name: lower-case ASCII letters and digits in words joined by single underscores, a letter
+first. It becomes part of identifiers in every shading language, C and JavaScript (no ``__``, which GLSL
+reserves, and no leading or trailing ``_``)."""
+
+RESERVED_NAMES = frozenset({"all", "constructor", "prototype"})
+"""Names no model may take although :data:`NAME_PATTERN` allows them: ``all`` (every tool's word for the
+whole registry) and ``constructor`` and ``prototype``, which a JavaScript object already has
+(``__proto__``, ``toString``, ``hasOwnProperty``, ... fail the pattern already): the JavaScript module's
+and the explorer's ``MODELS`` objects could not hold them apart from it."""
+
 
 def registry() -> Mapping[str, LobeModel]:
     """A live read-only view of every registered model, in registration order."""
@@ -218,13 +235,47 @@ def register(model: LobeModel, *, replace: bool = False) -> LobeModel:
     """Add ``model`` to the registry (``ValueError`` if the name is taken, unless ``replace``)."""
     if not isinstance(model, LobeModel):
         raise TypeError(f"model must be a LobeModel, got {type(model).__name__}")
-    if not model.name.isidentifier() or model.name != model.name.lower():
-        raise ValueError(f"model name must be a lower-case identifier, got {model.name!r}")
+    check_model_name(model.name)
     if model.name in _REGISTRY and not replace:
         raise ValueError(f"a model named {model.name!r} is already registered")
     _REGISTRY[model.name] = model
     _VERSION[0] += 1
     return model
+
+
+def check_model_name(name: Any) -> str:
+    """Return ``name`` if a model may take it (:data:`NAME_PATTERN`, not in :data:`RESERVED_NAMES`), else raise.
+
+    Examples
+    --------
+    >>> check_model_name("my_pow2")
+    'my_pow2'
+    >>> check_model_name("__proto__")
+    Traceback (most recent call last):
+    ...
+    ValueError: model name must be lower-case ASCII letters, digits and single underscores between them, starting with a letter (as 'my_pow2'), got '__proto__'
+    """
+    if not isinstance(name, str):
+        raise TypeError(f"model name must be a str, got {type(name).__name__}")
+    if NAME_PATTERN.fullmatch(name) is None:
+        raise ValueError("model name must be lower-case ASCII letters, digits and single underscores between "
+                         f"them, starting with a letter (as 'my_pow2'), got {name!r}")
+    if name in RESERVED_NAMES:
+        raise ValueError(f"model name {name!r} is reserved (reserved: {', '.join(sorted(RESERVED_NAMES))})")
+    return name
+
+
+def snapshot() -> dict[str, LobeModel]:
+    """A copy of the registry, for :func:`restore` (an all-or-nothing registration)."""
+    return dict(_REGISTRY)
+
+
+def restore(saved: Mapping[str, LobeModel]) -> None:
+    """Put the registry back exactly as :func:`snapshot` saw it: the same models, in the same order."""
+    if list(_REGISTRY.items()) != list(saved.items()):
+        _REGISTRY.clear()
+        _REGISTRY.update(saved)
+        _VERSION[0] += 1
 
 
 def unregister(name: str) -> None:
