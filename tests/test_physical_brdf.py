@@ -147,3 +147,78 @@ def test_phong_lobe_albedo_is_the_specular_reflectance_at_normal_incidence(metho
     lights = np.stack([s * np.cos(p), s * np.sin(p), m], axis=-1)
     f = phong_brdf([0, 0, 1], lights, view, 40.0, method, specular=0.7, **options)[..., 0]
     assert 2 * np.sum(f * m) / k * np.pi / (2 * k) < 0.7
+
+
+def _mp_vcavity(nl, nv, nh, vh):
+    import mpmath
+
+    nl, nv, nh, vh = (mpmath.mpf(float(c)) for c in (nl, nv, nh, vh))
+    return min(1 / (4 * nl * nv), nh / (2 * vh * nl), nh / (2 * vh * nv))
+
+
+@pytest.mark.parametrize("cosines,dtype", [
+    ((2e-191, 0.8, 0.9, 0.5), np.float64),
+    ((2e-191, 1e-140, 1.0, 1e-140), np.float64),  # N.L N.V underflowed to 0: a divide by zero
+    ((1e-300, 1e-300, 1.0, 0.7), np.float64),
+    ((1e-30, 5e-16, 0.6, 0.6), np.float32),  # N.L N.V below float32's smallest: an overflow
+    ((1e-38, 0.9, 0.99, 0.95), np.float32),
+])
+def test_the_shadowing_term_is_finite_and_right_at_grazing_cosines(cosines, dtype):
+    import warnings
+
+    from cubicbrdf.physical import vcavity_term
+
+    c = [np.asarray(v, dtype) for v in cosines]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        term = vcavity_term(*c)
+        f = brdf_from_cosines(*c, 25.0, "exact", specular=1.0)
+    expected = _mp_vcavity(*c)
+    assert term.dtype == dtype and np.isfinite(term)
+    assert float(term) == pytest.approx(float(expected), rel=4 * float(np.finfo(dtype).eps))
+    assert f.dtype == dtype and np.all(np.isfinite(f)) and np.all(f > 0)
+
+
+def test_brdf_with_a_grazing_light_is_finite_without_warning():
+    """N.L = 2e-191 against a grazing viewer once divided by zero inside vcavity_term."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        f = cubicbrdf.brdf([0, 0, 1], [1, 0, 2e-191], [-1, 0, 1e-140], 25.0, specular=0.5)
+    # H is the normal: D = 27 / (2 pi), F = 1 at V.H = 1e-140, G / (4 N.L N.V) = 1 / (2 (N.V)^2)
+    assert f.tolist() == pytest.approx([27 / (2 * np.pi) / (2 * 1e-140 ** 2)] * 3, rel=1e-12)
+
+
+def test_a_shadowing_term_beyond_the_dtype_is_inf_and_zero_d_stays_zero():
+    """L and V opposite at the horizon: G / (4 N.L N.V) ~ 1 / (4 (V.H)^2) exceeds float32 (documented)."""
+    import warnings
+
+    from cubicbrdf.physical import vcavity_term
+
+    c = [np.float32(v) for v in (1e-20, 1e-20, 1.0, 1e-20)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert vcavity_term(*c) == np.inf
+        lit = brdf_from_cosines(*c, 25.0, "exact")
+        dark = brdf_from_cosines(*c[:2], np.float32(1e-10), c[3], 25.0, "exact")  # D underflows to 0
+    assert np.all(lit == np.inf) and dark.tolist() == [0.0, 0.0, 0.0]
+
+
+def test_bad_cosines_and_shapes_name_the_arguments():
+    with pytest.raises(TypeError, match=r"^n_dot_l must be a real number or array of real numbers, got None"):
+        brdf_from_cosines(None, 1.0, 1.0, 1.0, 25.0)
+    with pytest.raises(TypeError, match=r"^v_dot_h must be a real number .* got 'a'"):
+        brdf_from_cosines(1.0, 1.0, 1.0, "a", 25.0)
+    with pytest.raises(ValueError) as info:
+        brdf_from_cosines(np.ones(2), np.ones(3), 1.0, 1.0, 25.0)
+    assert str(info.value) == ("n_dot_l, n_dot_v, n_dot_h, v_dot_h and n must broadcast together, "
+                               "got shapes (2,), (3,), (), () and ()")
+    with pytest.raises(ValueError) as info:
+        cubicbrdf.brdf(np.ones((2, 3)), np.ones((3, 3)), [0, 0, 1], 25.0)
+    assert str(info.value) == "normal, to_light and to_viewer must broadcast together, got shapes (2, 3), (3, 3) and (3,)"
+    for fn in (cubicbrdf.brdf, cubicbrdf.physical.phong_brdf):
+        with pytest.raises(ValueError) as info:
+            fn(np.ones((2, 3)), [0, 0, 1], [0, 0, 1], np.full(3, 25.0))
+        assert str(info.value) == ("n must broadcast with the directions, got n of shape (3,) and directions of "
+                                   "shape (2,) (without their last axis of 3)")

@@ -108,3 +108,17 @@ def test_bad_arguments():
         normalization(25.0, "nope")
     with pytest.raises(TypeError, match="unexpected keyword option"):
         normalization(25.0, "exact", k=2)
+
+
+@pytest.mark.parametrize("n", [1e154, 1e300, 1.7976931348623157e308])
+def test_sg_normalization_is_silent_up_to_float64s_largest_n(n):
+    """Its closed form once squared n: an overflow warning from n = 1.3e154."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = float(normalization(n, "sg"))
+    mpmath.mp.dps = 50
+    m = mpmath.mpf(n)
+    moment = (1 - mpmath.exp(-m)) / m - (1 - (1 + m) * mpmath.exp(-m)) / m**2
+    assert got == pytest.approx(float(1 / (2 * mpmath.pi * moment)), rel=1e-15)

@@ -77,3 +77,61 @@ def test_bad_arguments():
         cubicbrdf.sample_half_vector(0.5, 0.5, 1e9, "combined")
     with pytest.raises(ValueError, match="n must be a finite real number >= 1"):
         cubicbrdf.sample_half_vector(0.5, 0.5, 0.5, "exact")
+
+
+NEXT_TO_ONE = np.array([np.nextafter(1.0, 0), 1 - 2e-16, 1 - 5e-16, 1 - 1e-15, 0.0, 0.5])
+
+
+@pytest.mark.parametrize("method,options", variant_params())
+def test_u1_next_to_1_gives_a_half_vector_with_its_positive_pdf(method, options):
+    """u1 within 1e-15 of 1 once fell into the empty cells past a lobe's support: pdf 0 and a divide warning."""
+    import warnings
+
+    for n in (1.0, 25.0, 1000.0, 1e6):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            h, pdf = cubicbrdf.sample_half_vector(NEXT_TO_ONE, 0.3, n, method, **options)
+            again = half_vector_pdf(h[..., 2], n, method, **options)
+        assert np.all(h[..., 2] > 0) and np.all(np.isfinite(pdf) & (pdf > 0)), (n, h, pdf)
+        np.testing.assert_array_equal(pdf, again)
+
+
+@pytest.mark.parametrize("method,options", variant_params())
+def test_a_nan_cosine_has_density_0_for_every_model(method, options):
+    """NaN N.H once raised IndexError for every tabulated model; 0 now, as exact gave (documented)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert float(half_vector_pdf(np.nan, 25.0, method, **options)) == 0.0
+        got = half_vector_pdf(np.array([np.nan, -np.inf, 0.0, 0.9]), np.array([25.0, 25.0, 25.0, 3.0]), method,
+                              **options)
+    assert got[:3].tolist() == [0.0, 0.0, 0.0] and got[3] > 0
+
+
+def test_float16_random_numbers_give_float32_densities_without_warning():
+    """float16 u with n = 1e6 once overflowed float16 on the cast: the peak density is 1.6e5 > 65504."""
+    import warnings
+
+    u = np.array([0.0, 0.25, 0.5, 0.9995], dtype=np.float16)
+    for method in ("exact", "poly8", "combined"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            h, pdf = cubicbrdf.sample_half_vector(u, u, 1e6, method)
+            single = half_vector_pdf(np.float16(1.0), 1e6, method)
+        assert h.dtype == np.float16 and pdf.dtype == single.dtype == np.float32
+        assert np.all(np.isfinite(pdf) & (pdf > 0))
+        _, pdf64 = cubicbrdf.sample_half_vector(u.astype(np.float64), u.astype(np.float64), 1e6, method)
+        np.testing.assert_array_equal(pdf, pdf64.astype(np.float32))
+
+
+def test_shapes_that_do_not_broadcast_name_the_arguments():
+    with pytest.raises(ValueError) as info:
+        cubicbrdf.sample_half_vector(np.full(2, 0.5), np.full(3, 0.5), 25.0)
+    assert str(info.value) == "u1, u2 and n must broadcast together, got shapes (2,), (3,) and ()"
+    with pytest.raises(ValueError) as info:
+        cubicbrdf.sample_half_vector(np.full(2, 0.5), 0.5, np.full(3, 25.0), "combined")
+    assert str(info.value) == "u1, u2 and n must broadcast together, got shapes (2,), () and (3,)"
+    with pytest.raises(ValueError) as info:
+        half_vector_pdf(np.full(2, 0.5), np.full(3, 25.0), "poly8")
+    assert str(info.value) == "n_dot_h and n must broadcast together, got shapes (2,) and (3,)"

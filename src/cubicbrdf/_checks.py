@@ -36,6 +36,7 @@ __all__ = [
     "check_broadcast",
     "check_choice",
     "check_options",
+    "check_shapes",
     "check_positive_int",
     "finish",
     "keeps_masks",
@@ -180,6 +181,25 @@ def check_broadcast(x: np.ndarray, n: np.ndarray) -> None:
         raise ValueError(
             f"x and n must broadcast together, got shapes {np.shape(x)} and {np.shape(n)}"
         ) from None
+
+
+def check_shapes(*named: tuple[str, Any]) -> tuple[int, ...]:
+    """The broadcast shape of named arrays, or ValueError naming every one of them and its shape.
+
+    Examples
+    --------
+    >>> check_shapes(("u1", np.zeros(2)), ("u2", 0.5), ("n", np.ones(3)))
+    Traceback (most recent call last):
+    ...
+    ValueError: u1, u2 and n must broadcast together, got shapes (2,), () and (3,)
+    """
+    shapes = [np.shape(a) for _, a in named]
+    try:
+        return np.broadcast_shapes(*shapes)
+    except ValueError:
+        names = [name for name, _ in named]
+        raise ValueError(f"{', '.join(names[:-1])} and {names[-1]} must broadcast together, got shapes "
+                         f"{', '.join(map(str, shapes[:-1]))} and {shapes[-1]}") from None
 
 
 def zero_outside(x: Any, derivative: Any) -> np.ndarray:

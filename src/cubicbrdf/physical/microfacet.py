@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_exponent
+from .._checks import _real_array, as_exponent, check_shapes
 from ..geometry import half_vector, normalize
 from ..lobes import lobe, resolve_model
 from .normalization import normalization
@@ -83,7 +83,12 @@ def vcavity_term(n_dot_l: Any, n_dot_v: Any, n_dot_h: Any, v_dot_h: Any) -> np.n
     r""":math:`G / (4 (N\cdot L)(N\cdot V))` with Cook-Torrance's V-cavity G, finite at grazing angles.
 
     Equal to :math:`\min\big(\frac{1}{4 (N\cdot L)(N\cdot V)}, \frac{N\cdot H}{2 (V\cdot H)(N\cdot L)},
-    \frac{N\cdot H}{2 (V\cdot H)(N\cdot V)}\big)`; 0 where any cosine is <= 0.
+    \frac{N\cdot H}{2 (V\cdot H)(N\cdot V)}\big)`; 0 where any cosine is <= 0. Computed as
+    :math:`\min\big(\frac{1/(4M)}{m}, \frac{N\cdot H}{2 (V\cdot H) M}\big)`, M and m the larger and
+    the smaller of N.L and N.V: no product of two cosines that could underflow to 0, so the result
+    is the finite value wherever that is representable (N.L = 1e-300 included) and inf, without a
+    warning, only where the term itself exceeds the dtype (L and V opposite, both within ~1e-154
+    of the horizon in float64, where it grows as :math:`1/(4 (V\cdot H)^2)`).
 
     Examples
     --------
@@ -94,7 +99,9 @@ def vcavity_term(n_dot_l: Any, n_dot_v: Any, n_dot_h: Any, v_dot_h: Any) -> np.n
     ok = (nl > 0) & (nv > 0) & (nh > 0) & (vh > 0)
     one = np.ones((), dtype=np.result_type(nl, nv, nh, vh, 1.0))
     nl, nv, nh, vh = (np.where(ok, c, one) for c in (nl, nv, nh, vh))
-    term = np.minimum(1 / (4 * nl * nv), np.minimum(nh / (2 * vh * nl), nh / (2 * vh * nv)))
+    big, small = np.maximum(nl, nv), np.minimum(nl, nv)
+    with np.errstate(over="ignore"):  # a quotient beyond the dtype is inf, and the other one decides
+        term = np.minimum(1 / (4 * big) / small, nh / (2 * vh) / big)
     return np.where(ok, term, 0)
 
 
@@ -149,10 +156,20 @@ def brdf_from_cosines(
 ) -> np.ndarray:
     r""":func:`brdf` from the four cosines :math:`N\cdot L, N\cdot V, N\cdot H, V\cdot H` (what a renderer has).
 
+    Parameters
+    ----------
+    n_dot_l, n_dot_v, n_dot_h, v_dot_h : array_like
+        The cosines, real numbers (anything else: TypeError naming the
+        argument), broadcast together with ``n`` (ValueError naming every
+        argument and its shape if they do not).
+    n, method, specular, diffuse, drop_in, **options
+        As for :func:`brdf`.
+
     Returns
     -------
     numpy.ndarray, shape (..., 3)
-        :math:`f_r` (without the cosine), in the cosines' dtype.
+        :math:`f_r` (without the cosine), in the cosines' dtype: finite
+        wherever the true value is representable (:func:`vcavity_term`).
 
     Examples
     --------
@@ -163,15 +180,35 @@ def brdf_from_cosines(
     """
     f0 = reflectance(specular, "specular")
     rho = reflectance(diffuse, "diffuse")
-    nl, nv, nh, vh = np.broadcast_arrays(*(np.asarray(c) for c in (n_dot_l, n_dot_v, n_dot_h, v_dot_h)))
+    named = [(name, _real_array(c, name)) for name, c in
+             (("n_dot_l", n_dot_l), ("n_dot_v", n_dot_v), ("n_dot_h", n_dot_h), ("v_dot_h", v_dot_h))]
+    check_shapes(*named, ("n", as_exponent(n)))
+    nl, nv, nh, vh = np.broadcast_arrays(*(c for _, c in named))
     dtype = np.result_type(nl, nv, nh, vh, 1.0)
     nl, nv, nh, vh = (c.astype(dtype, copy=False) for c in (nl, nv, nh, vh))
     d = distribution(nh, n, method, drop_in=drop_in, **options)
     g = vcavity_term(nl, nv, nh, vh)
     fresnel = fresnel_schlick(vh[..., None], f0.astype(dtype))
     above = ((nl > 0) & (nv > 0))[..., None]
-    out = (d * g)[..., None] * fresnel + (rho / np.pi).astype(dtype)
+    with np.errstate(over="ignore"):  # inf only where the true value exceeds the dtype (vcavity_term)
+        specular_part = np.where(d > 0, d * g, 0)  # D = 0 is 0 even where G/(4 N.L N.V) is inf
+    out = specular_part[..., None] * fresnel + (rho / np.pi).astype(dtype)
     return np.where(above, out, 0).astype(dtype, copy=False)
+
+
+def _directions(normal: Any, to_light: Any, to_viewer: Any, n: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The three directions normalised, after checking that they and ``n`` broadcast (errors name them)."""
+    nrm = normalize(normal, "normal")
+    light = normalize(to_light, "to_light")
+    view = normalize(to_viewer, "to_viewer")
+    batch = check_shapes(("normal", nrm), ("to_light", light), ("to_viewer", view))[:-1]
+    exponent = as_exponent(n)
+    try:
+        np.broadcast_shapes(batch, exponent.shape)
+    except ValueError:
+        raise ValueError(f"n must broadcast with the directions, got n of shape {exponent.shape} and directions "
+                         f"of shape {batch} (without their last axis of 3)") from None
+    return nrm, light, view
 
 
 def brdf(
@@ -219,9 +256,7 @@ def brdf(
     >>> brdf([0, 0, 1], [0, 0, -1], [0, 0, 1], 25.0, diffuse=0.5)  # light below the surface
     array([0., 0., 0.])
     """
-    nrm = normalize(normal, "normal")
-    light = normalize(to_light, "to_light")
-    view = normalize(to_viewer, "to_viewer")
+    nrm, light, view = _directions(normal, to_light, to_viewer, n)
     h = half_vector(light, view)
     dot = lambda a, b: np.sum(a * b, axis=-1)  # noqa: E731
     return brdf_from_cosines(dot(nrm, light), dot(nrm, view), dot(nrm, h), dot(view, h), n, method,
@@ -253,9 +288,7 @@ def phong_brdf(
     >>> bool(np.allclose(f, 27 / (2 * np.pi)))
     True
     """
-    nrm = normalize(normal, "normal")
-    light = normalize(to_light, "to_light")
-    view = normalize(to_viewer, "to_viewer")
+    nrm, light, view = _directions(normal, to_light, to_viewer, n)
     rho_s, rho = reflectance(specular, "specular"), reflectance(diffuse, "diffuse")
     nl, nv = np.sum(nrm * light, axis=-1), np.sum(nrm * view, axis=-1)
     rv = np.sum((2 * nl[..., None] * nrm - light) * view, axis=-1)

@@ -18,8 +18,9 @@ the paper's cubic piece used on its own, which dips to -0.0033 for n near
 How :math:`I(n) = \int_0^1 \max(f(x),0)\,x\,dx` is found:
 
 - ``exact``: :math:`1/(n+2)`; ``sg`` (:math:`e^{-n(1-x)}`): its closed form
-  :math:`\big(1 - e^{-n}\big)/n - \big(1 - (1 + n) e^{-n}\big)/n^2`, with
-  ``expm1`` (no cancellation for n >= 1);
+  :math:`\big(1 - e^{-n}\big)/n - \big(1 - (1 + n) e^{-n}\big)/n^2`,
+  computed as :math:`\frac{1 - e^{-n}}{n}\big(1 - \frac1n\big) + \frac{e^{-n}}{n}` with ``expm1``
+  (two non-negative terms: no cancellation, and no :math:`n^2` to overflow up to float64's largest n);
 - every other model, including one registered from outside: composite
   Gauss-Legendre quadrature of the model's own float64 ``value`` in
   :math:`u = 1 - x`, on panels that follow the lobe's scale
@@ -78,7 +79,8 @@ def _exact_moment(n: np.ndarray, **_: Any) -> np.ndarray:
 
 def _sg_moment(n: np.ndarray, **_: Any) -> np.ndarray:
     a = -np.expm1(-n)  # 1 - e^-n
-    return a / n - (a - n * np.exp(-n)) / (n * n)
+    # (a/n)(1 - 1/n) + e^-n/n: both terms >= 0 (no cancellation) and no n^2, which overflows from n = 1.3e154
+    return a / n * (1 - 1 / n) + np.exp(-n) / n
 
 
 _CLOSED_FORMS: dict[Callable[..., Any], Callable[..., np.ndarray]] = {

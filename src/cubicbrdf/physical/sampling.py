@@ -51,7 +51,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import _real_array, as_exponent
+from .._checks import _real_array, as_exponent, check_shapes
 from ..coefficients import split_gap
 from ..lobes import exact as _exact
 from ..lobes import model_key, resolve_model
@@ -81,20 +81,30 @@ def sampling_kind(method: str = "exact", **options: Any) -> str:
     return "closed form" if model.value is _exact._value else "table"
 
 
+def _on_the_cosine_grid(u: np.ndarray) -> np.ndarray:
+    """u rounded so that 1 - (1 - u) == u: the u a caller gets back from N.H = 1 - u (idempotent, monotone)."""
+    return 1 - (1 - u)
+
+
+# The largest u on the cosine grid below an edge e on it (0 < e <= 1) is e - 2^-53: above 0.5 the float64
+# spacing is 2^-53, below it the grid values are the multiples of 2^-53.
+_GRID_STEP = 2.0 ** -53
+
+
 def _edges(n: np.ndarray) -> np.ndarray:
     """Cell edges in u for exponents n, shape (K, TABLE_CELLS + 1): geometric in u + u0, u0 = s/8."""
-    u0 = split_gap(n).reshape(-1, 1) / 8
-    i = np.arange(TABLE_CELLS + 1) / TABLE_CELLS
-    edges = u0 * np.expm1(i * np.log1p(1 / u0))
-    edges[:, -1] = 1.0
-    return edges
+    return _edge(np.arange(TABLE_CELLS + 1)[None, :], np.asarray(n, dtype=np.float64).reshape(-1, 1))
 
 
 def _cell_of(u: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The cell holding u (the inverse of :func:`_edges`), clipped to the valid range."""
+    """The cell i with edge i <= u < edge i + 1 (:func:`_edge`, exactly; u = 1 is in the last cell)."""
     u0 = split_gap(n) / 8
-    i = np.floor(TABLE_CELLS * np.log1p(u / u0) / np.log1p(1 / u0))
-    return np.clip(i, 0, TABLE_CELLS - 1).astype(np.intp)
+    with np.errstate(invalid="ignore"):
+        guess = np.floor(TABLE_CELLS * np.log1p(u / u0) / np.log1p(1 / u0))
+    i = np.clip(np.nan_to_num(guess), 0, TABLE_CELLS - 1).astype(np.intp)
+    # the logarithms may put u one cell off near an edge: settle it with the edges themselves
+    i = np.where((i > 0) & (u < _edge(i, n)), i - 1, i)
+    return np.where((i < TABLE_CELLS - 1) & (u >= _edge(i + 1, n)), i + 1, i)
 
 
 class _Tables:
@@ -181,9 +191,9 @@ def _table_pdf_u(u: np.ndarray, n: np.ndarray, tables: _Tables) -> np.ndarray:
 
 
 def _edge(i: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """Edge i (0 .. TABLE_CELLS) of the cells of exponent n, as :func:`_edges` computes it."""
+    """Edge i (0 .. TABLE_CELLS) of the cells of exponent n, on the cosine grid (:func:`_on_the_cosine_grid`)."""
     u0 = split_gap(n) / 8
-    e = u0 * np.expm1(i / TABLE_CELLS * np.log1p(1 / u0))
+    e = _on_the_cosine_grid(u0 * np.expm1(i / TABLE_CELLS * np.log1p(1 / u0)))
     return np.where(i >= TABLE_CELLS, 1.0, e)
 
 
@@ -192,13 +202,16 @@ def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any)
 
     :math:`(n + 2)/(2\pi)(N\cdot H)^{n+1}` for ``exact``; for the other
     models the tabulated density (module docstring), which follows
-    :math:`D(h)(N\cdot H)`. 0 for :math:`N\cdot H \le 0`.
+    :math:`D(h)(N\cdot H)`. 0 for :math:`N\cdot H \le 0` and for a NaN
+    :math:`N\cdot H` (for every model alike: no half vector is drawn there).
 
     Parameters
     ----------
     n_dot_h : array_like
-        Cosine of the half vector with the normal. Its dtype is kept
-        (float32 stays float32); computed in float64.
+        Cosine of the half vector with the normal (values above 1 count as
+        1). Computed in float64; returned in its dtype, but at least float32
+        (float32 stays float32; float16 cannot hold the peak density,
+        (n + 2)/(2 pi) > 65504 from n = 4.1e5).
     n : float or array_like
         Exponent(s), finite and >= 1; broadcasts with ``n_dot_h``.
     method : str
@@ -216,16 +229,18 @@ def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any)
     """
     model, resolved = resolve_model(method, options)
     x = _real_array(n_dot_h, "n_dot_h")
-    dtype = np.result_type(x, 1.0)
+    dtype = np.result_type(x, np.float32)
     tabulated = model.value is not _exact._value
     na = _check_n(n, model.name, tabulated)
-    mu = np.clip(x.astype(np.float64), 0, 1)
+    check_shapes(("n_dot_h", x), ("n", na))
+    above = x > 0  # False for NaN too
+    mu = np.where(above, np.clip(x.astype(np.float64), 0, 1), 1.0)
     if not tabulated:
         with np.errstate(under="ignore"):
             out = (na + 2) / (2 * np.pi) * mu ** (na + 1)
     else:
         out = _table_pdf_u(1 - mu, na, _tables_for(method, options)) / (2 * np.pi)
-    out = np.where(x > 0, out, 0).astype(dtype)
+    out = np.where(above, out, 0).astype(dtype)
     return out[()] if out.ndim == 0 else out
 
 
@@ -246,10 +261,13 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     Returns
     -------
     h : numpy.ndarray, shape (..., 3)
-        Unit half vectors in the local frame, z along the normal (z >= 0).
+        Unit half vectors in the local frame, z along the normal (z > 0),
+        in the dtype ``result_type(u1, u2, 1.0)``.
     pdf : numpy.ndarray
         Their density per solid angle, equal to :func:`half_vector_pdf` at
-        ``h[..., 2]``. dtype of ``u1``/``u2`` (``result_type(u1, u2, 1.0)``).
+        ``h[..., 2]`` (computed from the float64 cosine) and > 0 for every
+        u1 in [0, 1), however close to 1; in that dtype but at least float32
+        (float16 cannot hold the peak density of n above 4.1e5).
 
     Examples
     --------
@@ -270,6 +288,7 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     dtype = np.result_type(a, b, 1.0)
     tabulated = model.value is not _exact._value
     na = _check_n(n, model.name, tabulated)
+    check_shapes(("u1", a), ("u2", b), ("n", na))
     a64, b64, n64 = np.broadcast_arrays(a.astype(np.float64), b.astype(np.float64), na)
     if not tabulated:
         with np.errstate(divide="ignore"):
@@ -280,8 +299,9 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     sin_theta = np.sqrt(np.maximum(u * (2 - u), 0))
     phi = 2 * np.pi * b64
     h = np.stack([sin_theta * np.cos(phi), sin_theta * np.sin(phi), mu], axis=-1)
-    pdf = half_vector_pdf(mu, na, method, **options)
-    return h.astype(dtype), np.asarray(pdf, dtype=dtype)[()] if np.ndim(pdf) == 0 else np.asarray(pdf, dtype=dtype)
+    pdf = np.asarray(half_vector_pdf(mu, na, method, **options))
+    return h.astype(dtype), pdf.astype(np.result_type(dtype, np.float32))[()] if pdf.ndim == 0 else pdf.astype(
+        np.result_type(dtype, np.float32))
 
 
 def _sample_table(u1: np.ndarray, n: np.ndarray, tables: _Tables) -> np.ndarray:
@@ -294,11 +314,15 @@ def _sample_table(u1: np.ndarray, n: np.ndarray, tables: _Tables) -> np.ndarray:
     jj = j + upper
     nj = 2.0 ** (jj / STEPS_PER_OCTAVE)
     rows, cdf = tables.lookup(jj)
-    # one sorted array of all rows (row r shifted by 2r), one search for every sample
-    flat = (cdf + 2 * np.arange(cdf.shape[0])[:, None]).reshape(-1)
-    cell = np.searchsorted(flat, xi + 2 * rows, side="right") - 1 - rows * (TABLE_CELLS + 1)
-    cell = np.clip(cell, 0, TABLE_CELLS - 1)
+    # One sorted array of all rows and one search for every sample: (row, cdf) pairs as complex numbers,
+    # which numpy orders by real part, then imaginary part. Exact, unlike an offset row + cdf, whose
+    # rounding put xi close to 1 into the empty cells after the lobe's support.
+    flat = (np.arange(cdf.shape[0])[:, None] + 1j * cdf).reshape(-1)
+    cell = np.searchsorted(flat, rows + 1j * xi, side="right") - 1 - rows * (TABLE_CELLS + 1)
+    cell = np.clip(cell, 0, TABLE_CELLS - 1)  # cdf[cell] <= xi < cdf[cell + 1]: a cell with mass
     lo, hi = cdf[rows, cell], cdf[rows, cell + 1]
     frac = np.clip((xi - lo) / (hi - lo), 0, 1)
     e0, e1 = _edge(cell, nj), _edge(cell + 1, nj)
-    return (e0 + frac * (e1 - e0)).reshape(shape)
+    # inside the cell even after N.H = 1 - u rounds (edges are on that grid): its pdf is the cell's, never 0
+    u = np.clip(_on_the_cosine_grid(e0 + frac * (e1 - e0)), e0, e1 - _GRID_STEP)
+    return u.reshape(shape)
