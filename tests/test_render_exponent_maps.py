@@ -298,6 +298,11 @@ def test_scene_files_take_a_png_relative_to_the_file_or_a_pattern(tmp_path):
     ({"pattern": "stripes", "convention": "ggx"}, None, ValueError,
      r"objects\[0\].exponent_map.convention: unknown convention 'ggx'"),
     ({"pattern": "stripes", "low": -1}, None, ValueError, r"objects\[0\].exponent_map.low: low must be within"),
+    ({"pattern": "stripes", "low": 10**400}, None, ValueError,
+     r"^objects\[0\].exponent_map.low: low must be within \[0, 1\] \(a value of the 'alpha' convention\), "
+     r"got a 401-digit integer$"),
+    ({"pattern": "stripes", "high": -10**400}, None, ValueError,
+     r"^objects\[0\].exponent_map.high: high must be within .*, got a negative 401-digit integer$"),
     ({"pattern": "stripes", "count": "4"}, None, TypeError, r"objects\[0\].exponent_map.count: count must be an integer"),
     ({"file": 3}, None, TypeError, r"objects\[0\].exponent_map.file must be a path string"),
     ({"file": "nosuch.png"}, None, FileNotFoundError, r"objects\[0\].exponent_map.file: exponent map .*nosuch.png"),
@@ -522,6 +527,26 @@ def test_render_command_reports_the_map_and_n_sets_only_the_other_objects(tmp_pa
     assert mapped["n"] is None and mapped["exponent_map"]["n_range"] == pytest.approx([8192 ** 0.2, 8192 ** 0.8])
     assert plain["n"] == 300.0
     assert doc["models"]["combined"]["mapped_pixels"]["pixels"] == mapped["pixels"] > 0
+
+
+@pytest.mark.parametrize("colour", [1, 5, 7, 255])
+def test_a_colour_type_png_does_not_define_is_refused_naming_file_and_type(tmp_path, capsys, colour):
+    """Colour type 7 once got a bare KeyError: 'cubicbrdf: error: 7'."""
+    from cubicbrdf.cli import main
+
+    _raw_png(tmp_path / "odd.png", 8, colour, np.zeros((2, 2), np.uint8))
+    message = (f"exponent map {str(tmp_path / 'odd.png')!r} has PNG colour type {colour}, which PNG does not define "
+               "(valid: 0 greyscale, 2 RGB, 3 palette, 4 greyscale + alpha, 6 RGBA)")
+    with pytest.raises(ValueError) as info:
+        load_exponent_map(tmp_path / "odd.png", channel="r")
+    assert str(info.value) == message
+    (tmp_path / "s.toml").write_text(MAPPED_SCENE.replace(
+        'pattern = "stripes", convention = "gloss", count = 6, low = 0.2, high = 0.8', 'file = "odd.png", channel = "r"'))
+    code = main(["render", "--scene", str(tmp_path / "s.toml"), "--backend", "cpu", "-o", str(tmp_path / "g.png")])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (f"cubicbrdf: error: scene file {str(tmp_path / 's.toml')!r}: "
+                                 f"objects[0].exponent_map.file: {message}\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["odd.png", "s.toml"]
 
 
 def test_render_command_refuses_a_bad_map_and_writes_nothing(tmp_path, capsys):

@@ -9,6 +9,9 @@ GL is needed: a scene is loaded (and refused) before any context is made.
 from __future__ import annotations
 
 import json
+import struct
+import warnings
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +36,19 @@ def binary_stl(triangles: int, count: int | None = None) -> bytes:
     return b"\0" * 80 + np.uint32(triangles if count is None else count).tobytes() + rec.tobytes()
 
 
+SPHERE = '[[objects]]\nshape = "sphere"\ncenter = [0, 0, 0]\nradius = 1\n'
+
+
+def png_bytes(colour: int) -> bytes:
+    """A 1x1 8-bit PNG with the given colour type in its header, whatever PNG defines."""
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    header = struct.pack(">IIBBBBB", 1, 1, 8, colour, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(b"\x00" + bytes(4))) + \
+        chunk(b"IEND", b"")
+
+
 # name: (scene file name, scene bytes, {mesh file name: bytes}, exception type, key in the message or None,
 #        the file the message must name, more text the message must hold)
 CASES = {
@@ -51,6 +67,30 @@ CASES = {
     "400-digit integer (beyond float)": ("huge.toml", (HEAD + "[[objects]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\n"
                                                        "radius = 1" + "0" * 400 + "\n").encode(), {},
                                          ValueError, "radius", "huge.toml", "401-digit integer"),
+    "400-digit exponent_map.low (TOML)": ("low.toml", (HEAD + '[[objects]]\nshape = "sphere"\ncenter = [0, 0, 0]\n'
+                                                       'radius = 1\nexponent_map = { pattern = "stripes", low = 1'
+                                                       + "0" * 400 + " }\n").encode(), {},
+                                          ValueError, "exponent_map.low", "low.toml", "got a 401-digit integer"),
+    "400-digit exponent_map.low (JSON)": ("low.json", ('{"camera": {"eye": [0, 0, 4]}, "objects": [{"shape": "sphere", '
+                                                       '"center": [0, 0, 0], "radius": 1, "exponent_map": {"pattern": '
+                                                       '"stripes", "low": 1' + "0" * 400 + '}}]}').encode(), {},
+                                          ValueError, "exponent_map.low", "low.json", "got a 401-digit integer"),
+    "PNG colour type 7": ("odd.toml", (HEAD + '[[objects]]\nshape = "sphere"\ncenter = [0, 0, 0]\nradius = 1\n'
+                                       'exponent_map = { file = "odd.png", channel = "r" }\n').encode(),
+                          {"odd.png": png_bytes(colour=7)}, ValueError, "exponent_map.file", "odd.png",
+                          "has PNG colour type 7, which PNG does not define"),
+    "light intensity 1e18": ("bright.toml", (HEAD + "intensity = 1e18\n" + SPHERE).encode(), {}, ValueError,
+                             "intensity", "bright.toml", "light intensity must be <= 1e+09 (MAX_LIGHT_INTENSITY"),
+    "light intensity 1e39 (JSON)": ("bright.json", json.dumps({"camera": {"eye": [0, 0, 4]}, "lights": [
+        {"type": "point", "position": [0, 0, 4], "intensity": 1e39}], "objects": [
+        {"shape": "sphere", "center": [0, 0, 0], "radius": 1}]}).encode(), {}, ValueError, "intensity", "bright.json",
+        "got 1e+39"),
+    "light color x intensity": ("colour.toml", (HEAD + "color = [1e6, 1, 1]\nintensity = 1e4\n" + SPHERE).encode(), {},
+                                ValueError, "intensity", "colour.toml",
+                                "light color x intensity must be <= 1e+09 in every channel (MAX_LIGHT_INTENSITY: "
+                                "the renderers' float32 radiance stays finite), got (1e+06, 1, 1) x 10000"),
+    "ambient 1e10": ("ambient.toml", (HEAD.replace("[camera]", "ambient = 1e10\n[camera]") + SPHERE).encode(), {},
+                     ValueError, None, "ambient.toml", "ambient must be <= 1e+09 in every channel"),
     "segments = 2.5": ("seg.toml", (HEAD + '[[objects]]\nshape = "teapot"\nsegments = 2.5\n').encode(), {},
                        TypeError, "segments", "seg.toml", "2.5"),
     "height = 'tall'": ("tall.toml", (HEAD + '[[objects]]\nshape = "teapot"\nheight = "tall"\n').encode(), {},
@@ -160,3 +200,46 @@ def test_scene_progress_passes_through_to_the_mesh_loader():
     seen = []
     load_scene(EXAMPLE, progress=lambda description, completed, total: seen.append(description))
     assert any("capsule.obj" in d for d in seen)
+
+
+# -- the brightest light: bounded in the scene, and any radiance tone-maps without overflow ----------------------
+
+
+def test_the_tone_curves_take_any_float32_radiance_without_warning():
+    """At an intensity of 1e18 the ACES curve's x^2 overflowed float32: black highlights and RuntimeWarnings."""
+    from cubicbrdf.render.tonemap import TONEMAPS, to_srgb8, tone_curve
+
+    huge = np.array([7.3, 8.0, 1e4, 1e19, 1e30, np.finfo(np.float32).max, np.inf], np.float32)
+    moderate = np.linspace(0, 50, 20001, dtype=np.float32)
+    aces = moderate * (2.51 * moderate + 0.03) / (moderate * (2.43 * moderate + 0.59) + 0.14)  # Narkowicz's fit
+    reinhard = moderate * (1 + moderate / np.float32(16)) / (1 + moderate)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for op in TONEMAPS:
+            assert tone_curve(huge[1:], op).tolist() == [1.0] * 6, op
+            assert to_srgb8(np.array([[1e20, 1e38, np.inf]], np.float32), op, exposure=20).tolist() == [[255] * 3]
+        np.testing.assert_array_equal(tone_curve(moderate, "aces"), np.clip(aces, 0, 1))
+        np.testing.assert_array_equal(tone_curve(moderate, "reinhard"), np.clip(reinhard, 0, 1))
+        assert tone_curve(1e300, "aces") == 1.0
+
+
+def test_the_brightest_light_allowed_renders_finite_white_highlights():
+    from dataclasses import replace
+
+    from cubicbrdf.render.cpu import render_cpu
+    from cubicbrdf.render.limits import MAX_LIGHT_INTENSITY
+    from cubicbrdf.render.scene import Light, builtin_scene
+    from cubicbrdf.render.tonemap import to_srgb8
+
+    base = builtin_scene("spheres")
+    for shading in ("paper", "physical"):
+        lights = tuple(Light(light.kind, light.vector, light.color, MAX_LIGHT_INTENSITY / max(light.color))
+                       for light in base.lights)
+        bright = replace(base, lights=lights, shading=shading)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            result = render_cpu(bright, 48, 32)
+            pixels = to_srgb8(result.linear, bright.tonemap, bright.exposure)
+        assert np.all(np.isfinite(result.linear)), shading
+        lit = result.linear.max(axis=-1) > 100
+        assert lit.any() and np.all(pixels[lit].max(axis=-1) == 255), shading

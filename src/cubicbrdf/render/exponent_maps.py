@@ -247,7 +247,9 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
         Not a PNG, a side above :data:`MAX_MAP_SIDE`, a bit depth other than
         8 or 16 (16 only for greyscale: Pillow reads 16-bit colour PNGs as
         8-bit, which would lose the precision silently), a palette image, a
-        missing or wrong ``channel``; each message names the file.
+        colour type PNG does not define (anything but 0, 2, 3, 4, 6), a
+        missing or wrong ``channel``; each message names the file (and the
+        colour type).
 
     Examples
     --------
@@ -271,7 +273,10 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
     if width < 1 or height < 1 or max(width, height) > MAX_MAP_SIDE:
         raise ValueError(f"exponent map {name!r} is {width}x{height}; " + ("a side of 0 pixels is no image"
                          if min(width, height) < 1 else f"the largest side is {MAX_MAP_SIDE} (MAX_MAP_SIDE)"))
-    kind = _COLOUR_TYPES.get(colour, f"colour type {colour}")
+    if colour not in _COLOUR_TYPES:
+        raise ValueError(f"exponent map {name!r} has PNG colour type {colour}, which PNG does not define (valid: "
+                         + ", ".join(f"{code} {text}" for code, text in _COLOUR_TYPES.items()) + ")")
+    kind = _COLOUR_TYPES[colour]
     if colour == 3:
         raise ValueError(f"exponent map {name!r} is a palette PNG; save it as greyscale (8 or 16 bits)")
     if depth not in (8, 16) or (depth == 16 and colour != 0):
@@ -359,8 +364,11 @@ def pattern_map(pattern: str, convention: str = DEFAULT_CONVENTION, *, low: floa
     for name, value in (("low", low), ("high", high)):
         if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
             raise TypeError(f"{name} must be a number, got {value!r}")
-        if not 0 <= float(value) <= 1:
-            raise ValueError(f"{name} must be within [0, 1] (a value of the {convention!r} convention), got {value!r}")
+        if not (isinstance(value, int) and abs(value) > 1) and 0 <= float(value) <= 1:
+            continue  # (an int beyond float64's range would overflow float(); it is out of range anyway)
+        shown = f"a {'negative ' if value < 0 else ''}{len(str(abs(value)))}-digit integer" \
+            if isinstance(value, int) and len(str(abs(value))) > 20 else repr(value)
+        raise ValueError(f"{name} must be within [0, 1] (a value of the {convention!r} convention), got {shown}")
     for name, value, top in (("count", count, 4096), ("resolution", resolution, MAX_MAP_SIDE), ("seed", seed, 2**63 - 1)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
             raise TypeError(f"{name} must be an integer, got {value!r}")

@@ -9,6 +9,16 @@ command succeeds or fails the same way everywhere.
   :math:`1 - 2^{-24}`) gives :math:`x^n < e^{-n 2^{-24}} \approx 0`: the
   lobe is a mirror, and the paper's cubic, evaluated outside its
   epicentre, overflows float32 from about :math:`n = 3 \cdot 10^{19}`.
+- :data:`MAX_LIGHT_INTENSITY`: the largest light intensity, per channel
+  (``intensity`` times each ``color`` component) and for the ambient
+  intensity, so that every renderer's float32 radiance stays finite with
+  room to spare: the brightest term the renderers compute, the physical
+  :math:`c_n \le 1.6 \cdot 10^9` (n = 10^10) times the V-cavity factor,
+  at most ~10^13 at float32's grazing cosines, times 10^9 is 1.6e31, seven
+  orders below float32's 3.4e38 (an intensity of 1e39 was inf in
+  ``--float-out`` itself, and 1e18 overflowed the tone curve). The tone
+  curves themselves take any float32, inf included
+  (:func:`cubicbrdf.render.tonemap.tone_curve`).
 - :data:`MAX_FRAMES`, :data:`FPS_RANGE`, :data:`MAX_BENCHMARK_FRAMES`:
   turntables and the frame timer.
 - :data:`MAX_SIZE` and :data:`MAX_RENDER_BYTES`: an image side, and the
@@ -28,6 +38,7 @@ __all__ = [
     "FPS_RANGE",
     "MAX_BENCHMARK_FRAMES",
     "MAX_FRAMES",
+    "MAX_LIGHT_INTENSITY",
     "MAX_RENDER_BYTES",
     "MAX_RENDER_N",
     "MAX_SIZE",
@@ -37,6 +48,7 @@ __all__ = [
 ]
 
 MAX_RENDER_N = 1e10
+MAX_LIGHT_INTENSITY = 1e9  # per channel: colour x intensity of a light, and the ambient intensity
 MAX_FRAMES = 3600  # two and a half minutes at 24 fps
 FPS_RANGE = (0.1, 240.0)  # GIF stores frame times in centiseconds: above 100 fps they round to 0.01 s
 MAX_BENCHMARK_FRAMES = 10_000

@@ -52,7 +52,7 @@ from ..geometry import COSINES
 from ..lobes import parse_model_name, resolve_model
 from .exponent_maps import PATTERNS, ExponentMap, load_exponent_map, pattern_map, spherical_projection_uv
 from .meshes import Mesh, load_mesh_file, plane_mesh, teapot_mesh, torus_mesh
-from .limits import MAX_SIZE, check_size, estimate_frame_bytes  # noqa: F401 - re-exported
+from .limits import MAX_LIGHT_INTENSITY, MAX_SIZE, check_size, estimate_frame_bytes  # noqa: F401 - re-exported
 from .tonemap import DEFAULT_TONEMAP, TONEMAPS, check_exposure
 
 __all__ = [
@@ -138,6 +138,18 @@ def _number(value: Any, name: str, low: float = 0.0, high: float = math.inf, low
         rng = f"{'>' if low_open else '>='} {low:g}" + (f" and <= {high:g}" if high < math.inf else "")
         raise ValueError(f"{name} must be finite and {rng}, got {_show(value)}")
     return v
+
+
+def _show_rgb(rgb: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{v:g}" for v in rgb) + ")"
+
+
+def _check_radiance(value: float, name: str, shown: str, per_channel: bool = True) -> None:
+    """Refuse an intensity above :data:`~cubicbrdf.render.limits.MAX_LIGHT_INTENSITY` (per channel)."""
+    if value > MAX_LIGHT_INTENSITY:
+        where = " in every channel" if per_channel else ""
+        raise ValueError(f"{name} must be <= {MAX_LIGHT_INTENSITY:g}{where} (MAX_LIGHT_INTENSITY: "
+                         f"the renderers' float32 radiance stays finite), got {shown}")
 
 
 def _integer(value: Any, name: str, low: int, high: int) -> int:
@@ -241,6 +253,8 @@ class Light:
     vector: tuple[float, float, float]
     color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     intensity: float = 1.0
+    """Finite, >= 0, and with ``color`` at most :data:`~cubicbrdf.render.limits.MAX_LIGHT_INTENSITY`
+    (1e9) in every channel: ValueError naming it beyond."""
 
     def __post_init__(self) -> None:
         kind = check_choice(self.kind, LIGHT_KINDS, what="light type")
@@ -251,6 +265,9 @@ class Light:
         object.__setattr__(self, "vector", vec)
         object.__setattr__(self, "color", _colour(self.color, "light color"))
         object.__setattr__(self, "intensity", _number(self.intensity, "light intensity"))
+        _check_radiance(self.intensity, "light intensity", f"{self.intensity:g}", per_channel=False)
+        _check_radiance(max(self.radiance), "light color x intensity",
+                        f"{_show_rgb(self.color)} x {self.intensity:g}")
 
     @property
     def radiance(self) -> tuple[float, float, float]:
@@ -454,6 +471,7 @@ class Scene:
         object.__setattr__(self, "objects", objects)
         object.__setattr__(self, "background", _colour(self.background, "background"))
         object.__setattr__(self, "ambient", _colour(self.ambient, "ambient"))
+        _check_radiance(max(self.ambient), "ambient", _show_rgb(self.ambient))
         object.__setattr__(self, "tonemap", check_choice(self.tonemap, TONEMAPS, what="tonemap"))
         object.__setattr__(self, "shading", check_choice(self.shading, SHADINGS, what="shading"))
         object.__setattr__(self, "exposure", check_exposure(self.exposure))

@@ -29,6 +29,11 @@ E. Reinhard, M. Stark, P. Shirley, J. Ferwerda, "Photographic Tone
 Reproduction for Digital Images", SIGGRAPH 2002, eq. 4.
 IEC 61966-2-1:1999 (sRGB).
 
+Each curve is increasing and reaches 1 by x = 7.3 (``aces``) and x = 4
+(``reinhard``), so inputs are clamped to [0, :data:`TONE_CURVE_TOP`] before
+the curve: the same pixels, and no float32 overflow of its :math:`x^2` for
+any input, inf included (an intensity of 1e18 once gave black highlights).
+
 Public objects: :data:`TONEMAPS`, :data:`DEFAULT_TONEMAP`, :func:`tone_curve`,
 :func:`srgb_encode`, :func:`to_display`, :func:`to_srgb8`.
 """
@@ -41,11 +46,13 @@ import numpy as np
 
 from .._checks import check_choice
 
-__all__ = ["DEFAULT_TONEMAP", "REINHARD_WHITE", "TONEMAPS", "check_exposure", "srgb_encode", "to_display", "to_srgb8", "tone_curve"]
+__all__ = ["DEFAULT_TONEMAP", "REINHARD_WHITE", "TONEMAPS", "TONE_CURVE_TOP", "check_exposure", "srgb_encode", "to_display", "to_srgb8", "tone_curve"]
 
 TONEMAPS = ("aces", "reinhard", "clamp")
 DEFAULT_TONEMAP = "aces"
 REINHARD_WHITE = 4.0
+TONE_CURVE_TOP = np.float32(1e4)
+"""Inputs above this give 1 on every curve; they are clamped to it, so x^2 cannot overflow float32."""
 
 
 def check_exposure(exposure: Any) -> float:
@@ -71,7 +78,9 @@ def tone_curve(x: Any, operator: str = DEFAULT_TONEMAP) -> np.ndarray:
     Parameters
     ----------
     x : array_like
-        Linear values (after exposure); negative values are treated as 0.
+        Linear values (after exposure); negative values are treated as 0,
+        values above :data:`TONE_CURVE_TOP` (inf included) as it: every
+        curve gives 1 there. NaN stays NaN.
     operator : {"aces", "reinhard", "clamp"}
         See the module docstring for the formulas.
 
@@ -90,7 +99,8 @@ def tone_curve(x: Any, operator: str = DEFAULT_TONEMAP) -> np.ndarray:
     1.0
     """
     op = check_choice(operator, TONEMAPS, what="tonemap")
-    v = np.maximum(np.asarray(x, dtype=np.float32), 0.0)
+    with np.errstate(over="ignore"):  # float64 beyond float32 is inf, which the clamp takes
+        v = np.clip(np.asarray(x, dtype=np.float32), np.float32(0), TONE_CURVE_TOP)
     if op == "aces":
         v = v * (2.51 * v + 0.03) / (v * (2.43 * v + 0.59) + 0.14)
     elif op == "reinhard":
@@ -119,7 +129,9 @@ def to_display(linear: Any, operator: str = DEFAULT_TONEMAP, exposure: float = 0
     [0.0, 0.7354, 1.0]
     """
     scale = np.float32(2.0 ** check_exposure(exposure))
-    return srgb_encode(tone_curve(np.asarray(linear, dtype=np.float32) * scale, operator))
+    with np.errstate(over="ignore"):  # inf (radiance beyond float32 after exposure) tone-maps to 1
+        exposed = np.asarray(linear, dtype=np.float32) * scale
+    return srgb_encode(tone_curve(exposed, operator))
 
 
 def to_srgb8(linear: Any, operator: str = DEFAULT_TONEMAP, exposure: float = 0.0) -> np.ndarray:
