@@ -67,6 +67,42 @@ class OutputError(OSError):
         return str(self.strerror)
 
 
+_PROBE_BYTES = 1 << 16
+
+
+def _errno_of(exc: BaseException | None) -> int | None:
+    """The first errno along an exception's chain of causes."""
+    seen = 0
+    while exc is not None and seen < 8:
+        if isinstance(exc, OSError) and exc.errno:
+            return exc.errno
+        exc, seen = exc.__cause__ or exc.__context__, seen + 1
+    return None
+
+
+def _probe(tmp: Path) -> int | None:
+    """The errno of one more write (and flush) at the end of ``tmp``: what the file system says now."""
+    try:
+        with open(tmp, "ab") as fh:
+            fh.write(b"\0" * _PROBE_BYTES)
+            fh.flush()
+            os.fsync(fh.fileno())
+    except OSError as exc:
+        return exc.errno or None
+    return None
+
+
+def _reason(exc: BaseException, tmp: Path, shown: Path) -> tuple[int | None, str]:
+    """The errno and the one-line reason of a failed write, in the user's words (their path, not ours)."""
+    if isinstance(exc, OSError) and exc.errno and exc.strerror:
+        return exc.errno, str(exc.strerror)
+    code = _errno_of(exc) or _probe(tmp)
+    if code is not None:
+        return code, os.strerror(code)
+    text = " ".join(str(exc).split()).replace(str(tmp), str(shown)).replace(tmp.name, shown.name)
+    return None, text or type(exc).__name__
+
+
 class _Entry:
     __slots__ = ("final", "tmp", "backup", "mode", "shown", "option")
 
@@ -173,15 +209,22 @@ class Outputs:
     def write(self, final: Path, write: Callable[[Path], object]) -> Path:
         """Run ``write(tmp)`` for the reserved output ``final``.
 
-        An ``OSError`` (disk full, say) is raised again naming the option and
-        the path the user gave, not the temporary name.
+        A failure to write (an ``OSError``, or the ``RuntimeError`` an
+        encoder such as OpenEXR raises) is raised again as an
+        :class:`OutputError` naming the option and the path the user gave,
+        never the temporary name, with the operating system's reason: the
+        error's own errno, or, for an error that carries none (numpy's
+        ``"12288 requested and 992 written"``, OpenEXR's message), the
+        errno of one more write into the temporary file (``No space left on
+        device``, ``File too large``, ...); failing that, the error's text
+        with the temporary name replaced by the user's path.
         """
         entry = self._entries[final]
         try:
             write(entry.tmp)
-        except OSError as exc:
-            raise OutputError(exc.errno, f"{entry.option} {str(entry.shown)!r}: "
-                                         f"{exc.strerror or type(exc).__name__}") from None
+        except (OSError, RuntimeError) as exc:
+            code, reason = _reason(exc, entry.tmp, entry.shown)
+            raise OutputError(code, f"{entry.option} {str(entry.shown)!r}: {reason}") from None
         return final
 
     # -- committing -----------------------------------------------------------------------------------
