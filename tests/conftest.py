@@ -7,8 +7,17 @@ import shutil
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from _support import require as _require
+
+# Hypothesis profiles (docs/reliability.md, "Testing"): in CI the examples are derived from each test alone
+# (derandomize), so a red run is red again on any machine; "dev" draws fresh random examples each run; "long"
+# is for hunting: 50 times the fuzz table's examples (tests/test_fuzz_api.py), fresh random ones everywhere.
+settings.register_profile("ci", derandomize=True, database=None, deadline=None, print_blob=True)
+settings.register_profile("dev", deadline=None, print_blob=True)
+settings.register_profile("long", max_examples=5000, deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
 
 # Mitsuba's llvm variants need Debian's libllvm19 on these CPUs (FACTS.md); Dr.Jit reads the variable when its
 # LLVM backend starts, so it is set here, for the whole session, before any test touches Mitsuba.

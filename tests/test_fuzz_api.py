@@ -11,7 +11,9 @@ For every input class:
 
 Kept fast (a few seconds): few examples per property, no deadline, scalar n
 on the compiled backend (each kernel compiles once per dtype; numba's disk
-cache makes later runs load it).
+cache makes later runs load it). In CI the examples are fixed (the ``ci``
+profile of tests/conftest.py: a red run reproduces); ``HYPOTHESIS_PROFILE=long``
+draws 50 times as many, at random.
 """
 
 from __future__ import annotations
@@ -30,8 +32,10 @@ from cubicbrdf import LOBE_METHODS, lobe, lobe_derivative
 from cubicbrdf.lobes.power_k import MAX_K
 from cubicbrdf.tables import load_table, save_table
 
-FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-FEW = settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# the profile (tests/conftest.py) decides how random; HYPOTHESIS_PROFILE=long also multiplies the counts by 50
+SCALE = max(1, settings.default.max_examples // 100)
+FUZZ = settings(max_examples=40 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FEW = settings(max_examples=15 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 METHODS = sorted(LOBE_METHODS)
 PIECES = ("cubic", "tail")
@@ -462,6 +466,15 @@ def test_normalization_is_positive_float64_of_the_shape_of_n(n, mo):
 
 
 @FEW
+@given(st.one_of(st.floats(1.0, 1.7976931348623157e308), st.sampled_from([1e154, 1e300, 1.7976931348623157e308])),
+       st.sampled_from(["exact", "sg"]))
+def test_closed_form_normalizations_are_silent_for_every_n(n, method):
+    with STRICT:  # sg squared n: an overflow warning from 1.3e154
+        c = cubicbrdf.normalization(n, method)
+    assert np.isfinite(c) and c > 0
+
+
+@FEW
 @given(bad_n, method_options())
 def test_normalization_refuses_bad_n_naming_it(n, mo):
     method, options = mo
@@ -481,22 +494,99 @@ def test_brdf_is_finite_nonnegative_in_the_directions_dtype(light, view, n, mo, 
     assert np.all(np.isfinite(f)) and np.all(f >= 0)
 
 
+grazing = st.one_of(st.sampled_from([2e-191, 1e-140, 1e-300, 1e-30, 5e-16, 1.0]), st.floats(1e-300, 1.0))
+
+
+@FUZZ
+@given(grazing, grazing, grazing, grazing, st.sampled_from([np.float32, np.float64]))
+def test_the_shadowing_term_is_the_true_value_rounded_without_warning(nl, nv, nh, vh, dtype):
+    import mpmath
+
+    from cubicbrdf.physical import vcavity_term
+
+    c = [dtype(v) for v in (nl, nv, nh, vh)]
+    if min(c) == 0:  # below the dtype's range: 0, below the surface
+        return
+    with STRICT:  # N.L = 2e-191 once divided by zero
+        term = float(vcavity_term(*c))
+    a, b, h, v = (mpmath.mpf(float(x)) for x in c)
+    true = min(1 / (4 * a * b), h / (2 * v * a), h / (2 * v * b))
+    if true > float(np.finfo(dtype).max) * (1 + 1e-6):
+        assert term == np.inf  # documented: the term itself exceeds the dtype
+    elif true > float(np.finfo(dtype).tiny) * 8:
+        assert term == pytest.approx(float(true), rel=8 * float(np.finfo(dtype).eps))
+
+
+@FEW
+@given(st.sampled_from(["n_dot_l", "n_dot_v", "n_dot_h", "v_dot_h"]), not_real)
+def test_brdf_from_cosines_refuses_non_real_cosines_naming_them(arg, bad):
+    cosines = {"n_dot_l": 0.5, "n_dot_v": 0.5, "n_dot_h": 0.9, "v_dot_h": 0.7, arg: bad}
+    _raises(TypeError, f"{arg} must be a real number", None, cubicbrdf.physical.brdf_from_cosines, *cosines.values(),
+            25.0)
+
+
+@FEW
+@given(st.text(max_size=12))
+def test_register_model_takes_plain_unreserved_names_only(name):
+    from dataclasses import replace
+
+    from cubicbrdf.lobes.model import NAME_PATTERN, RESERVED_NAMES, unregister
+
+    plain = NAME_PATTERN.fullmatch(name) is not None and name not in RESERVED_NAMES
+    before = list(LOBE_METHODS.items())
+    try:
+        cubicbrdf.register_model(replace(LOBE_METHODS["exact"], name=name))
+    except ValueError as exc:
+        assert not plain or name in LOBE_METHODS, (name, exc)
+        assert repr(name) in str(exc) and list(LOBE_METHODS.items()) == before
+        return
+    unregister(name)
+    assert plain and list(LOBE_METHODS.items()) == before
+
+
 @FEW
 @given(st.sampled_from(["specular", "diffuse"]), st.sampled_from([-0.1, 1.5, np.nan, np.inf]))
 def test_brdf_refuses_bad_reflectances_naming_them(arg, bad):
     _raises(ValueError, arg, None, cubicbrdf.brdf, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25.0, **{arg: bad})
 
 
+near_one = st.sampled_from([float(np.nextafter(1.0, 0)), 1 - 2e-16, 1 - 5e-16, 1 - 1e-15, 1 - 1e-12])
+
+
 @FEW
-@given(arrays(np.float64, st.integers(0, 6), elements=st.floats(0, 1, exclude_max=True)), st.floats(0, 0.999),
-       st.floats(1.0, 1e4), method_options())
+@given(arrays(np.float64, st.integers(0, 6), elements=st.one_of(st.floats(0, 1, exclude_max=True), near_one)),
+       st.floats(0, 0.999), st.one_of(st.floats(1.0, 1e4), st.sampled_from([1e6, 1e8])), method_options())
 def test_sample_half_vector_gives_unit_upper_vectors_and_their_pdf(u1, u2, n, mo):
     method, options = mo
     with STRICT:
         h, pdf = cubicbrdf.sample_half_vector(u1, u2, n, method, **options)
+        again = cubicbrdf.physical.half_vector_pdf(h[..., 2], n, method, **options)
     assert h.shape == u1.shape + (3,) and pdf.shape == u1.shape
-    assert np.all(np.abs(np.linalg.norm(h, axis=-1) - 1) < 1e-12) and np.all(h[..., 2] >= 0)
-    assert np.all(np.isfinite(pdf) & (pdf >= 0))
+    assert np.all(np.abs(np.linalg.norm(h, axis=-1) - 1) < 1e-12) and np.all(h[..., 2] > 0)
+    assert np.all(np.isfinite(pdf) & (pdf > 0)), (u1, pdf)  # u1 next to 1 once gave pdf 0
+    np.testing.assert_array_equal(pdf, again)
+
+
+@FEW
+@given(st.sampled_from([np.float16, np.float32]), st.sampled_from([1.0, 25.0, 1e4, 1e6, 1e8]), method_options())
+def test_sample_half_vector_in_low_precision_is_silent_with_float32_densities(dtype, n, mo):
+    method, options = mo
+    u = np.array([0.0, 0.25, 0.5, float(np.nextafter(dtype(1), dtype(0)))], dtype=dtype)
+    with STRICT:  # float16 once overflowed on the cast of the density (1.6e5 at n = 1e6)
+        h, pdf = cubicbrdf.sample_half_vector(u, u, n, method, **options)
+    assert h.dtype == dtype and pdf.dtype == np.float32 and np.all(np.isfinite(pdf) & (pdf > 0))
+
+
+@FEW
+@given(arrays(np.float64, st.integers(1, 6), elements=st.one_of(
+           st.sampled_from([np.nan, -np.inf, np.inf, -0.0, 0.0, 1.0, 2.0]), st.floats(allow_nan=True))),
+       st.floats(1.0, 1e4), method_options())
+def test_half_vector_pdf_is_defined_for_any_cosine(x, n, mo):
+    method, options = mo
+    with STRICT:  # NaN once raised IndexError for every tabulated model
+        pdf = cubicbrdf.physical.half_vector_pdf(x, n, method, **options)
+    assert pdf.shape == x.shape and np.all(np.isfinite(pdf) & (pdf >= 0))
+    assert np.all(pdf[np.isnan(x) | (x <= 0)] == 0)
 
 
 @FEW
