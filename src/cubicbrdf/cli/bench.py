@@ -238,6 +238,10 @@ def _models(text: str) -> tuple[str, ...]:
     from ..lobes import LOBE_METHODS
 
     names = [name.strip() for name in text.split(",")]
+    forms = [name for name in names if ":" in name]
+    if forms:  # the CPU, GL, CUDA and per-element parts time each model once, in its stable form
+        raise UsageError(f"cubicbrdf bench: --models takes model names, not forms: {', '.join(map(repr, forms))}; "
+                         "the benchmark times each model in its stable form")
     unknown = [name for name in names if name not in LOBE_METHODS]
     if unknown or not names:
         raise UsageError(f"cubicbrdf bench: --models takes names of {', '.join(LOBE_METHODS)}, "

@@ -9,8 +9,8 @@ from pathlib import Path
 
 from .._checks import normalise_name
 from ..conventions import EXPONENT_CONVENTIONS
-from ..glsl.export import EXPORT_FORMATS, export_source
-from ..lobes import LOBE_METHODS, get_model
+from ..glsl.export import EXPORT_FORMATS, FORM_FORMATS, export_source
+from ..lobes import LOBE_METHODS, parse_model_name
 from ._common import UsageError
 from ._outputs import Outputs
 
@@ -18,9 +18,13 @@ from ._outputs import Outputs
 def _cmd_export(args: argparse.Namespace) -> int:
     if normalise_name(args.model, "model") != "all":
         try:
-            get_model(args.model)
+            _, form = parse_model_name(args.model, what="method")  # MODEL or MODEL:FORM
         except ValueError as exc:  # the registry's list of valid names, under the option's name
             raise UsageError(f"cubicbrdf export: --model {args.model!r}: {exc}") from None
+        if form and args.format not in FORM_FORMATS:
+            raise UsageError(f"cubicbrdf export: --model {args.model!r} names a form; --format {args.format} exports "
+                             f"models by name, in their stable forms (a form alone: --format "
+                             f"{', '.join(FORM_FORMATS)})")
     if args.cosine is not None and not args.shader:  # the cosine is the example shader's; a library has none
         raise UsageError(f"cubicbrdf export: --cosine {args.cosine} is the --shader example's cosine; "
                          "without --shader there is none to set")
@@ -40,7 +44,8 @@ def _cmd_export(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``export`` subcommand."""
     p = sub.add_parser("export", help="export lobe models as shader code, C, JSON, a BRDF Explorer file or JavaScript")
-    p.add_argument("--model", default="combined", help=f"a lobe method ({', '.join(LOBE_METHODS)}) or 'all'")
+    p.add_argument("--model", default="combined", help=f"a lobe method ({', '.join(LOBE_METHODS)}), MODEL:FORM (combined:monomial; "
+                        "glsl, glsl-es, hlsl, c and cuda) or 'all'")
     p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
     p.add_argument("--shader", action="store_true", help="a complete fragment shader instead of a library")

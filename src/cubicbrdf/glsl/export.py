@@ -33,14 +33,16 @@ import numpy as np
 
 from .._checks import check_choice, normalise_name
 from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
-from ..lobes import get_model, models_tagged
+from ..lobes import model_key, models_tagged, parse_model_name, resolve_model
 from . import SHADER_LOBES, glsl_source, library_source, shader_lobe, struct_piece
 from .translate import to_dialect
 
-__all__ = ["EXPORT_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
+__all__ = ["EXPORT_FORMATS", "FORM_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
            "table_source"]
 
 EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "json", "brdf-explorer", "javascript", "threejs")
+FORM_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda")
+"""Formats that export one form of a model (``combined:monomial``) on its own; the others name models only."""
 ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
 """Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
 TABLE_N_MAX = 256
@@ -90,17 +92,22 @@ def table_source(dialect: str, structs: tuple[str, ...] = tuple(_TABLE_FIELDS), 
     return to_dialect("\n".join(lines), dialect) if dialect == "c" else "\n".join(lines)
 
 
-def _from_n_for(keys: list[str]) -> str:
-    """The in-shader coefficient functions (``from_n``) of the stable forms among ``keys``, with what they call."""
+def _from_n_for(keys: list[str], forms: bool = False) -> str:
+    """The in-shader coefficient functions (``from_n``) of the stable forms among ``keys`` (of every form
+    with ``forms``: a mapped example shader of ``combined:monomial``), with what they call."""
     from .in_shader import from_n_call, from_n_library
 
-    methods = [key for key in keys if ":" not in key and get_model(key).shader().from_n]
+    def has_from_n(key: str) -> bool:
+        model, options = resolve_model(key)
+        return bool(model.shaders[options.get("form", "")].from_n)
+
+    methods = [key for key in keys if (forms or ":" not in key) and has_from_n(key)]
     return from_n_library([from_n_call(m) for m in methods])
 
 
-def _library(keys: list[str], dialect: str, table: bool) -> str:
+def _library(keys: list[str], dialect: str, table: bool, forms: bool = False) -> str:
     parts = [to_dialect(library_source(keys), dialect)]
-    from_n = _from_n_for(keys)
+    from_n = _from_n_for(keys, forms)
     if from_n:  # per-pixel exponents (gloss maps): coefficients computed in the shader from n
         parts.append(to_dialect(from_n, dialect))
     # n from a roughness or gloss map's value (cubicbrdf.conventions), for the from_n functions
@@ -181,7 +188,7 @@ def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str
     hlsl = dialect == "hlsl"
     if exponent_map is None:
         return {
-            "coefficients": f"Coefficients: set u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{get_model(model).name}\", n)"
+            "coefficients": f"Coefficients: set u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{model}\", n)"
                             " on the host (float64 -> float).",
             "lobe_inputs": f"    {lobe.struct} u_lobe;" if hlsl else f"\nuniform {lobe.struct} u_lobe;",
             "lobe_setup": f"{lobe.struct} lobe = {lobe.load}(u_lobe);", "resources": "", "uv_input": "",
@@ -189,7 +196,8 @@ def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str
     from ..conventions import CONVENTION_FUNCTIONS
     from .in_shader import from_n_call, from_n_options
 
-    spec = get_model(model).shader()
+    found, options = resolve_model(model)
+    spec = found.shaders[options.get("form", "")]
     if not spec.from_n:
         raise ValueError(f"an exponent map needs in-shader coefficients (from_n); model {lobe.key!r} has none")
     # the from_n call with each free option (power_k's k) as a uniform u_<option>
@@ -212,12 +220,13 @@ def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str
 
 def _fragment_shader(model: str, dialect: str, table: bool, cosine: str, exponent_map: str | None) -> str:
     lobe = shader_lobe(model)
-    library = _library([lobe.key], dialect, table)
+    library = _library([lobe.key], dialect, table, forms=exponent_map is not None)
     template = resources.files(__package__).joinpath(
         "templates", "fragment.hlsl.tmpl" if dialect == "hlsl" else "fragment.glsl.tmpl"
     ).read_text()
     text = Template(template).substitute(
-        label=get_model(model).label, cosine=cosine,
+        label=resolve_model(model)[0].label + (f", {model.partition(':')[2]} form" if ":" in model else ""),
+        cosine=cosine,
         phong="0.0 /* blinn: x = N.H */" if cosine == "blinn" else "1.0 /* phong: x = R.V */",
         library=library, illumination=illumination_source(dialect), function=lobe.function,
         **_lobe_inputs(model, dialect, exponent_map),
@@ -237,7 +246,9 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
     ----------
     model : str
         A method of :data:`cubicbrdf.LOBE_METHODS`, or ``"all"``. A library
-        of the paper's pieces also carries their monomial forms.
+        of the paper's pieces also carries their monomial forms; a form on
+        its own (``"combined:monomial"``) in the formats of
+        :data:`FORM_FORMATS`, as a library or ``shader``.
     fmt : str
         One of :data:`EXPORT_FORMATS`.
     shader : bool
@@ -274,7 +285,11 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
     cosine = check_choice(cosine, ("blinn", "phong"), what="cosine")
     is_all = normalise_name(model, "model") == "all"
     if not is_all:
-        model = get_model(model).name
+        name, named = parse_model_name(model, what="model")
+        if named and fmt not in FORM_FORMATS:  # these hold each model once, in its stable form
+            raise ValueError(f"model {model!r} names a form; format {fmt!r} exports models by name, in their "
+                             f"stable forms (a form is exported by {', '.join(FORM_FORMATS)})")
+        model = model_key(name, named)
     if shader and fmt not in ("glsl", "glsl-es", "hlsl"):
         raise ValueError(f"--shader is only for glsl, glsl-es and hlsl, not format {fmt!r}")
     if shader and is_all:
