@@ -299,9 +299,8 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     sin_theta = np.sqrt(np.maximum(u * (2 - u), 0))
     phi = 2 * np.pi * b64
     h = np.stack([sin_theta * np.cos(phi), sin_theta * np.sin(phi), mu], axis=-1)
-    pdf = np.asarray(half_vector_pdf(mu, na, method, **options))
-    return h.astype(dtype), pdf.astype(np.result_type(dtype, np.float32))[()] if pdf.ndim == 0 else pdf.astype(
-        np.result_type(dtype, np.float32))
+    pdf = np.asarray(half_vector_pdf(mu, na, method, **options)).astype(np.result_type(dtype, np.float32))
+    return h.astype(dtype), pdf[()] if pdf.ndim == 0 else pdf
 
 
 def _sample_table(u1: np.ndarray, n: np.ndarray, tables: _Tables) -> np.ndarray:
