@@ -39,7 +39,7 @@ def test_a_float_output_that_cannot_be_written_names_the_path_and_the_reason(tmp
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
     res = subprocess.run([sys.executable, "-m", "cubicbrdf", *RENDER, "-o", str(tmp_path / "k.png"),
                           "--float-out", str(floats)], capture_output=True, text=True, env=env,
-                         preexec_fn=_limit_file_size, timeout=120)
+                         preexec_fn=_limit_file_size, timeout=120, check=False)
     assert res.returncode == 1, res.stderr
     assert res.stderr == f"cubicbrdf: failed: --float-out {str(floats)!r}: File too large\n"
     assert floats.read_bytes() == b"OLD" and sorted(p.name for p in tmp_path.iterdir()) == [floats.name]

@@ -34,7 +34,7 @@ def test_an_example_shader_of_a_form_compiles(tmp_path, capsys, tool, exponent_m
         assert 'shader_uniforms("combined:monomial", n)' in text
     else:
         assert "cubicbrdf_combined_monomial_from_n(n)" in text
-    res = subprocess.run([tool("glslangValidator"), str(frag)], capture_output=True, text=True)
+    res = subprocess.run([tool("glslangValidator"), str(frag)], capture_output=True, text=True, check=False)
     assert res.returncode == 0, res.stdout + res.stderr
 
 

@@ -299,8 +299,8 @@ def test_scene_files_take_a_png_relative_to_the_file_or_a_pattern(tmp_path):
      r"objects\[0\].exponent_map.convention: unknown convention 'ggx'"),
     ({"pattern": "stripes", "low": -1}, None, ValueError, r"objects\[0\].exponent_map.low: low must be within"),
     ({"pattern": "stripes", "low": 10**400}, None, ValueError,
-     r"^objects\[0\].exponent_map.low: low must be within \[0, 1\] \(a value of the 'alpha' convention\), "
-     r"got a 401-digit integer$"),
+     (r"^objects\[0\].exponent_map.low: low must be within \[0, 1\] \(a value of the 'alpha' convention\), "
+      r"got a 401-digit integer$")),
     ({"pattern": "stripes", "high": -10**400}, None, ValueError,
      r"^objects\[0\].exponent_map.high: high must be within .*, got a negative 401-digit integer$"),
     ({"pattern": "stripes", "count": "4"}, None, TypeError, r"objects\[0\].exponent_map.count: count must be an integer"),

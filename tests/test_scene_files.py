@@ -87,8 +87,8 @@ CASES = {
         "got 1e+39"),
     "light color x intensity": ("colour.toml", (HEAD + "color = [1e6, 1, 1]\nintensity = 1e4\n" + SPHERE).encode(), {},
                                 ValueError, "intensity", "colour.toml",
-                                "light color x intensity must be <= 1e+09 in every channel (MAX_LIGHT_INTENSITY: "
-                                "the renderers' float32 radiance stays finite), got (1e+06, 1, 1) x 10000"),
+                                ("light color x intensity must be <= 1e+09 in every channel (MAX_LIGHT_INTENSITY: "
+                                 "the renderers' float32 radiance stays finite), got (1e+06, 1, 1) x 10000")),
     "ambient 1e10": ("ambient.toml", (HEAD.replace("[camera]", "ambient = 1e10\n[camera]") + SPHERE).encode(), {},
                      ValueError, None, "ambient.toml", "ambient must be <= 1e+09 in every channel"),
     "segments = 2.5": ("seg.toml", (HEAD + '[[objects]]\nshape = "teapot"\nsegments = 2.5\n').encode(), {},

@@ -39,15 +39,15 @@ from .._checks import check_choice, check_options
 from ._forms import check_form
 
 __all__ = [
+    "NAME_PATTERN",
+    "RESERVED_NAMES",
     "TAGS",
     "LobeModel",
     "ShaderSpec",
+    "check_model_name",
     "model_key",
     "models_tagged",
     "parse_model_name",
-    "NAME_PATTERN",
-    "RESERVED_NAMES",
-    "check_model_name",
     "register",
     "registry",
     "restore",
