@@ -15,14 +15,16 @@ import pytest
 from cubicbrdf import LOBE_METHODS
 from cubicbrdf.bench import BenchConfig, frame_cosines, frame_scene, median_time
 from cubicbrdf.cli import main
+from cubicbrdf.lobes import variants
 
 
 @pytest.mark.slow
 def test_bench_quick_smoke(tmp_path, capsys, gl_context):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--quick", "--size", "4096", "--json", str(out)]) == 0
+    assert main(["bench", "--quick", "--size", "4096", "--archs", "gfx1100", "--json", str(out)]) == 0
     doc = json.loads(out.read_text())
-    assert {"machine", "cpu", "cpu_frame_x", "gl", "frame"} <= set(doc)
+    assert {"machine", "cpu", "cpu_frame_x", "gl", "frame", "gpu_isa"} <= set(doc)
+    _check_isa(doc["gpu_isa"], ("gfx1100",), [m for m in variants()], "16")
     assert {"cpu", "cores", "numpy"} <= set(doc["machine"]) and "renderer" in doc["machine"]["gl"]
     for part in ("cpu", "cpu_frame_x"):
         assert doc[part]["np.power"] > 0 and doc[part]["copy"] > 0
@@ -39,6 +41,48 @@ def test_bench_quick_smoke(tmp_path, capsys, gl_context):
     assert "auto/np.power" in text and "marginal" in text and "lights" in text
     assert "n per pixel" in text and "n per value" in text and "busy-loop" in text
     assert not list(tmp_path.glob("*.part*"))
+
+
+def _check_isa(isa, archs, models, count):
+    """The schema of gpu_isa: {arch: {model: {variant: {"lights": {count: {counts, vgprs, latency,
+    inverse_throughput, marginal, ratio_to_pow}}}}}}."""
+    assert list(isa) == list(archs)
+    for arch in archs:
+        table = isa[arch]
+        assert set(table) == {"exact", *models, "baseline", "target"}
+        nvidia = table["target"]["vendor"] == "NVIDIA"
+        classes = {"fp32", "mufu", "division", "memory", "call", "other", "total"} if nvidia else {
+            "valu", "transcendental", "salu", "memory", "other", "total"}
+        for model in ("exact", *models):
+            variants_here = {"uniform", "per_fragment"} if ":" not in model or not nvidia else {"uniform"}
+            assert set(table[model]) == variants_here, (arch, model)
+            for variant in variants_here:
+                entry = table[model][variant]["lights"][count]
+                assert {"counts", "vgprs", "latency", "inverse_throughput", "marginal", "ratio_to_pow"} <= set(entry)
+                assert set(entry["counts"]) == set(entry["marginal"]["counts"]) == classes
+                assert sum(v for k, v in entry["counts"].items() if k != "total") == entry["counts"]["total"]
+                assert (entry["vgprs"] is None) == nvidia and (entry["latency"] is None) == nvidia
+                assert entry["ratio_to_pow"] is None or entry["ratio_to_pow"] > 0
+            assert table["exact"]["uniform"]["lights"][count]["ratio_to_pow"] == 1.0
+
+
+def test_bench_isa_json_schema(tmp_path, capsys, monkeypatch, tmp_path_factory):
+    from cubicbrdf import gpu_isa
+
+    cache = tmp_path_factory.mktemp("isa_helper")
+    monkeypatch.setattr(gpu_isa, "default_cache_dir", lambda: cache)
+    out = tmp_path / "isa.json"
+    argv = ["bench", "--quick", "--only", "isa", "--archs", "gfx1100,sm_90", "--models", "poly8", "--json", str(out)]
+    assert main(argv) == 0
+    doc = json.loads(out.read_text())
+    _check_isa(doc["gpu_isa"], ("gfx1100", "sm_90"), ["poly8"], "16")
+    assert "compute" in doc["gpu_isa"]["gfx1100"]["poly8"]["uniform"]["lights"]["16"]
+    text = capsys.readouterr().out
+    assert "gfx1100 (Null hardware (RADV GFX1100))" in text and "sm_90 (PTX, not SASS)" in text
+    assert main(["bench", "--only", "isa", "--archs", "gfx1200"]) == 2
+    assert "--archs takes names of gfx900, gfx1030, gfx1100, sm_89, sm_90, got 'gfx1200'" in capsys.readouterr().err
+    assert main(["bench", "--only", "cpu", "--archs", "gfx900"]) == 2
+    assert "--archs is read by the parts isa" in capsys.readouterr().err
 
 
 def _check_varying_n(doc, methods, counts):

@@ -55,6 +55,9 @@ def test_pow_is_two_transcendentals_a_light_and_poly8_none(amd, arch):
             # poly8 evaluates no transcendental; its from_n's one reciprocal a fragment is all there is
             assert entry("poly8", 4)["marginal"]["counts"]["transcendental"] == (variant == "per_fragment")
             assert entry("poly8", 1)["marginal"]["counts"]["valu"] > entry("exact", 1)["marginal"]["counts"]["valu"]
+            # the light loop is unrolled (no branch left) and ACO's resource usage was read back
+            assert entry("poly8", 4)["branches"] == 0 and entry("poly8", 4)["aco_usage"]["valu"] > 0
+            assert entry("exact", 4)["marginal"]["aco_usage"]["valu_complex"] > 0  # the transcendental unit
         assert _per_light(table, "exact", variant, "transcendental") == 2
         assert _per_light(table, "poly8", variant, "transcendental") == 0
         assert table["exact"][variant]["lights"]["4"]["ratio_to_pow"] == 1.0

@@ -18,6 +18,8 @@ PARTS = ("cpu", "gl", "frame", "mesh", "gpu", "per_fragment", "per_element", "bu
 CPU_PARTS = ("cpu", "mesh", "per_element", "busy", "isa")  # run without GL
 NO_GL_PARTS = ("gpu", "isa")  # need no GL context at all (nor moderngl)
 QUICK_MESH_SIZES = (40_000,)
+ISA_LIGHTS = (1, 64)  # one light: the per-fragment work shows; 64: the light loop dominates
+QUICK_ISA_LIGHTS = (16,)  # one loop length, small enough to compile every model on every architecture quickly
 # The parts that read each option; an option given to parts that read none of it is refused, not ignored.
 OPTION_PARTS = {"--size": ("cpu", "per_element", "busy"),
                 "--reps": tuple(p for p in PARTS if p not in ("mesh", "isa")),  # mesh: one cold run each; isa: no timing
@@ -252,22 +254,23 @@ def _run_isa(args: argparse.Namespace) -> dict[str, Any]:
     from ..lobes import variants
 
     models = [v for v in variants() if args.models is None or v.split(":")[0] in args.models]
-    lights = (64,) if args.quick else (1, 64)
+    lights = QUICK_ISA_LIGHTS if args.quick else ISA_LIGHTS
     print(f"bench: isa ({len(models)} models and forms, {', '.join(args.archs or gpu_isa.ARCHS)}) ...", file=sys.stderr)
     return gpu_isa.measure(models, archs=args.archs, lights=lights)
 
 
 def _isa_report(isa: dict[str, Any]) -> list[str]:
-    """Per architecture: each model's ratio to pow and its instructions a light, at the most lights measured."""
-    lines = [("gpu isa: the lobe's marginal static cost over pow's, compiled and not run (AMD: ACO's inverse-throughput "
-              "estimate; NVIDIA: pipe-bound clocks of PTX, which is not SASS)")]
+    """Per architecture: each model's ratios to pow and its instructions a light, at the most lights measured."""
+    lines = [("gpu isa: the lobe's marginal static cost over pow's, compiled and not run; x pow: AMD ACO's inverse-"
+              "throughput estimate, NVIDIA pipe-bound clocks of PTX (not SASS); alone: the lobe's own busiest resource")]
     for arch, table in isa.items():
         nvidia = table["target"]["vendor"] == "NVIDIA"
         special, alu = ("mufu", "fp32") if nvidia else ("transcendental", "valu")
         count = max(next(iter(table["exact"].values()))["lights"], key=int)
         lines += ["", f"{arch} ({table['target'].get('device', 'PTX, not SASS')}), {count} lights; a light: "
-                      f"{special} (special) and {alu} instructions",
-                  f"{'model':18s} {'uniform n':>10s} {'special':>8s} {alu:>6s} {'n per pixel':>12s} {'special':>8s} {alu:>6s}"]
+                      f"{special} (special){' and division' if nvidia else ''}, {alu} instructions",
+                  f"{'':18s} {'n uniform':^30s} {'n per pixel':^30s}",
+                  f"{'model':18s}" + f" {'x pow':>6s} {'alone':>6s} {'special':>7s} {'div' if nvidia else '':>3s} {alu:>5s}" * 2]
         for model, row in table.items():
             if model in ("baseline", "target"):
                 continue
@@ -275,11 +278,14 @@ def _isa_report(isa: dict[str, Any]) -> list[str]:
             for variant in ("uniform", "per_fragment"):
                 entry = row.get(variant, {}).get("lights", {}).get(count)
                 if entry is None:
-                    cells.append(f"{'-':>{10 if variant == 'uniform' else 12}s} {'-':>8s} {'-':>6s}")
+                    cells.append(f"{'-':>6s} {'-':>6s} {'-':>7s} {'':3s} {'-':>5s}")
                     continue
-                ratio, marginal = entry["ratio_to_pow"], entry["marginal"]["counts"]
-                cells.append(f"{'-' if ratio is None else format(ratio, '.2f'):>{10 if variant == 'uniform' else 12}s} "
-                             f"{marginal[special] / int(count):8.2f} {marginal[alu] / int(count):6.2f}")
+                marginal = entry["marginal"]["counts"]
+                ratios = [("-" if r is None else format(r, ".2f")) for r in (entry["ratio_to_pow"],
+                                                                          entry["ratio_to_pow_alone"])]
+                div = f"{marginal['division'] / int(count):3.1f}" if nvidia else ""
+                cells.append(f"{ratios[0]:>6s} {ratios[1]:>6s} {marginal[special] / int(count):7.2f} {div:>3s} "
+                             f"{marginal[alu] / int(count):5.2f}")
             lines.append(f"{model:18s} " + " ".join(cells))
     return lines
 

@@ -24,7 +24,12 @@ Each shader has a baseline twin that does everything but the lobe (it sums
 the cosines); a model's **marginal** cost is its shader's figure minus the
 baseline's, and **ratio_to_pow** is its marginal inverse throughput (AMD)
 or pipe-bound cycles (NVIDIA) over that of ``exact`` (pow) in the same
-variant and light count. Two variants: ``uniform`` (host coefficients, the
+variant and light count. ACO's inverse throughput is the busiest of its
+resources (VALU issue, the transcendental unit, SALU, memory...) or the
+latency over the waves in flight; a lobe whose work lands on a resource the
+rest of the shader leaves idle costs little there. **ratio_to_pow_alone**
+divides the lobe's own busiest resource (marginal cycles; on NVIDIA its
+busiest pipe) by pow's: the lobe as if nothing else competed. Two variants: ``uniform`` (host coefficients, the
 struct loaded once per fragment) and ``per_fragment`` (n per fragment, the
 coefficients from the model's in-shader ``from_n``).
 
@@ -68,7 +73,8 @@ NVIDIA_ARCHS = _nvidia.ARCHS
 ARCHS = (*AMD_ARCHS, *NVIDIA_ARCHS)
 STAGES = ("fragment", "compute")
 _STAGE_BITS = {"fragment": 0x10, "compute": 0x20}  # VkShaderStageFlagBits
-_SUMMARY = ("counts", "vgprs", "latency", "inverse_throughput")
+_RESOURCES = ("salu_smem", "branch_sendmsg", "valu", "valu_complex", "lds", "export_gds", "vmem")
+"""ACO's cost-model resources (``ACO_DEBUG=perfinfo``): cycles each is busy for one wave."""
 
 
 def default_cache_dir() -> Path:
@@ -105,18 +111,34 @@ def _difference(entry: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:
             out[key] = entry[key] - base[key]
     if "pipe_cycles" in entry:
         out["pipe_cycles"] = {k: v - base["pipe_cycles"][k] for k, v in entry["pipe_cycles"].items()}
+    if entry.get("aco_usage") and base.get("aco_usage"):
+        out["aco_usage"] = {k: entry["aco_usage"][k] - base["aco_usage"].get(k, 0.0) for k in _RESOURCES
+                            if k in entry["aco_usage"]}
     return out
+
+
+def _alone(marginal: dict[str, Any]) -> float | None:
+    """The lobe's own bound: its busiest resource's marginal cycles (ACO usage; PTX pipes), as if nothing else ran."""
+    if "aco_usage" in marginal:
+        return max(marginal["aco_usage"].values())
+    if "pipe_cycles" in marginal:
+        return max(v for k, v in marginal["pipe_cycles"].items() if k != "pipe_bound")
+    return None
 
 
 def _with_ratios(table: dict[str, dict[str, Any]], baseline: dict[str, Any]) -> None:
     """Add marginal (against ``baseline``) and ratio_to_pow (against ``exact``) to every model's entry in ``table``."""
     for entry in table.values():
         entry["marginal"] = _difference(entry, baseline)
-    pow_cost = table["exact"]["marginal"].get("inverse_throughput")
-    for entry in table.values():
-        cost = entry["marginal"].get("inverse_throughput")
+    def ratio(cost: float | None, pow_cost: float | None, entry: dict[str, Any]) -> float | None:
         ok = cost is not None and pow_cost is not None and pow_cost > 0 and not entry.get("unresolved_calls")
-        entry["ratio_to_pow"] = cost / pow_cost if ok else None
+        return cost / pow_cost if ok else None
+
+    pow_marginal = table["exact"]["marginal"]
+    for entry in table.values():
+        entry["ratio_to_pow"] = ratio(entry["marginal"].get("inverse_throughput"),
+                                      pow_marginal.get("inverse_throughput"), entry)
+        entry["ratio_to_pow_alone"] = ratio(_alone(entry["marginal"]), _alone(pow_marginal), entry)
 
 
 # ----------------------------------------------------------------------------- AMD
@@ -201,7 +223,7 @@ def _ptx_entry(body: str) -> dict[str, Any]:
     mix = _nvidia.classify(body)
     cycles = _nvidia.pipe_cycles(mix["counts"], mix["divisions"])
     entry = {"counts": mix["counts"], "divisions": mix["divisions"], "vgprs": None, "latency": None,
-             "inverse_throughput": cycles["pipe_bound"], "pipe_cycles": cycles}
+             "inverse_throughput": cycles["pipe_bound"], "pipe_cycles": cycles, "branches": _nvidia.branches(body)}
     if mix["calls"]:
         entry["unresolved_calls"] = mix["calls"]
     return entry
@@ -279,9 +301,9 @@ def measure(models: Sequence[str] | None = None, archs: Sequence[str] | None = N
         "baseline": {variant: {"lights": {"<count>": figures}}}, "target": {...}}}``
         with ``entry`` = ``{"counts": {class: n}, "vgprs", "latency",
         "inverse_throughput", "marginal": {"counts", "inverse_throughput", ...},
-        "ratio_to_pow"}``. AMD classes: valu, transcendental, salu, memory,
-        other, total (plus ``sgprs``, ``aco_instructions`` and the other
-        stage under its name); NVIDIA classes: fp32, mufu, division, memory,
+        "ratio_to_pow", "ratio_to_pow_alone"}``. AMD classes: valu, transcendental, salu, memory,
+        other, total (plus ``sgprs``, ``aco_instructions``, ``branches``,
+        ``aco_usage``: ACO's resource cycles, and the other stage under its name); NVIDIA classes: fp32, mufu, division, memory,
         call, other, total (PTX instructions), with ``divisions``,
         ``pipe_cycles`` and, where a maths function has no PTX here,
         ``unresolved_calls`` (then ``ratio_to_pow`` is None); NVIDIA has no

@@ -174,10 +174,11 @@ def run_helper(helper: Path, arch: str, jobs: Sequence[str]) -> tuple[dict[str, 
     """Run the helper on ``arch``'s null device over ``jobs`` (its job lines): (device info, one result a job).
 
     The ICD and ``RADV_FORCE_FAMILY`` are set in the child's environment
-    only (with Mesa's shader cache off, so nothing is written to the user's).
+    only (with Mesa's shader cache off, so nothing is written to the user's),
+    and ``ACO_DEBUG=perfinfo``, for the resource usage behind ACO's estimates.
     """
     env = {"RADV_FORCE_FAMILY": FAMILIES[arch], "VK_ICD_FILENAMES": str(radv_icd()),
-           "VK_DRIVER_FILES": str(radv_icd()), "MESA_SHADER_CACHE_DISABLE": "true", "PATH": "/usr/bin:/bin"}
+           "VK_DRIVER_FILES": str(radv_icd()), "MESA_SHADER_CACHE_DISABLE": "true", "ACO_DEBUG": "perfinfo"}
     res = subprocess.run([str(helper)], input="".join(f"{j}\n" for j in jobs), env=env, capture_output=True, check=False,
                          text=True)
     lines = [json.loads(ln) for ln in res.stdout.splitlines() if ln.startswith("{")]
@@ -186,9 +187,30 @@ def run_helper(helper: Path, arch: str, jobs: Sequence[str]) -> tuple[dict[str, 
         raise GPUISAUnavailableError(f"RADV's null device for {arch} (RADV_FORCE_FAMILY={FAMILIES[arch]}) could not be "
                                      f"made: {detail}; install Debian's mesa-vulkan-drivers")
     results = lines[1:]
+    usage = _perf_info(res.stderr)
+    for i, result in enumerate(results):
+        result["aco_usage"] = usage.get(i, [])
     if len(results) < len(jobs):  # ACO aborted on a job: the ones after it never ran
         results.append({"error": f"the compiler died (exit {res.returncode}): {res.stderr.strip()[-500:]}"})
     return lines[0], results
+
+
+_USAGE = re.compile(r"^(num_waves|\w+_usage|latency|parallelism|max_utilization|wave64_per_cycle): ([-0-9.e+]+)$", re.M)
+
+
+def _perf_info(stderr: str) -> dict[int, list[dict[str, float]]]:
+    """ACO's ``perfinfo`` summaries (one a compiled shader) of each job: job -> [{resource: cycles, ...}, ...]."""
+    out: dict[int, list[dict[str, float]]] = {}
+    for chunk in re.split(r"^cubicbrdf-job (?=\d+$)", stderr, flags=re.M)[1:]:
+        job = int(chunk.split("\n", 1)[0])
+        shaders: list[dict[str, float]] = []
+        for key, value in _USAGE.findall(chunk):
+            if key == "num_waves":
+                shaders.append({})
+            if shaders:
+                shaders[-1][key.removesuffix("_usage")] = float(value)
+        out[job] = shaders
+    return out
 
 
 def stage_entry(result: dict[str, Any], stage_bit: int) -> dict[str, Any]:
@@ -198,7 +220,13 @@ def stage_entry(result: dict[str, Any], stage_bit: int) -> dict[str, Any]:
     for exe in result["executables"]:
         if exe["stages"] & stage_bit:
             stats = exe["statistics"]
-            return {"counts": classify(exe["assembly"] or ""), "vgprs": stats.get("VGPRs"), "sgprs": stats.get("SGPRs"),
+            # the perfinfo summary of this stage: the one whose latency is the statistic (a pipeline has two shaders)
+            usage = [u for u in result.get("aco_usage", []) if round(u.get("latency", -1)) == stats.get("Latency")]
+            assembly = exe["assembly"] or ""
+            return {"counts": classify(assembly), "vgprs": stats.get("VGPRs"), "sgprs": stats.get("SGPRs"),
                     "latency": stats.get("Latency"), "inverse_throughput": stats.get("Inverse Throughput"),
-                    "aco_instructions": stats.get("Instructions"), "assembly": exe["assembly"]}
+                    "aco_instructions": stats.get("Instructions"),
+                    "branches": len(re.findall(r"^\s*s_(c?branch)\w*", assembly, re.M)),
+                    "aco_usage": {k: v for k, v in usage[0].items() if k not in ("wave64_per_cycle", "max_utilization")}
+                    if usage else None, "assembly": assembly}
     raise ISACompileError(f"the pipeline has no executable for stage bit {stage_bit}")

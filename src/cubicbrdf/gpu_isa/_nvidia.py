@@ -51,6 +51,11 @@ _FP32 = re.compile(r"^(add|sub|mul|fma|mad)\b.*\.f32$")
 _MEMORY = re.compile(r"^(ld|st|ldu|tex|tld4|suld|sust|atom|red|prefetch)\b")
 
 
+def branches(ptx_body: str) -> int:
+    """Branch instructions (``bra``) of a PTX body: where both sides of a branch are counted."""
+    return len(re.findall(r"^\s*(?:@!?%\w+\s+)?bra(?:\.uni)?\s", ptx_body, re.M))
+
+
 def classify(ptx_body: str) -> dict[str, Any]:
     """PTX instruction counts of one function body by class, and the division instructions by kind.
 

@@ -31,8 +31,11 @@ def _pieces(model: str | None, variant: str) -> tuple[str, str, str, str]:
     return (*pieces, f"{shader_lobe(model).function}(x, c)")
 
 
-def fragment_source(model: str | None, variant: str, lights: int) -> str:
+def fragment_source(model: str | None, variant: str, lights: int, marked: bool = True) -> str:
     """GLSL of the GL bench's fragment shader for ``model`` (None: its baseline), ``variant`` and ``lights``.
+
+    As the bench compiles it, or (``marked``, the default) with its light loop
+    marked for unrolling (:func:`unrolled`).
 
     Examples
     --------
@@ -44,7 +47,33 @@ def fragment_source(model: str | None, variant: str, lights: int) -> str:
     from ..bench_varying_n import _per_fragment_source
 
     make = _gl_source if variant == "uniform" else _per_fragment_source
-    return make(*_pieces(model, variant), lights)
+    source = make(*_pieces(model, variant), lights)
+    return unrolled(source) if marked else source
+
+
+# the benches' light loop (bench_lights.frag.tmpl, bench_per_fragment.frag.tmpl), not a loop of a lobe's library
+_LOOP = re.compile(r"^(\s*)(for \(int i = 0; i < \d+; \+\+i\) \{\n\s*vec3 H = normalize\(u_to_light\[i\])", re.M)
+
+
+def unrolled(source: str) -> str:
+    """``source`` with its light loop marked ``[[unroll]]`` (GL_EXT_control_flow_attributes), for Vulkan GLSL.
+
+    NIR unrolls the light loop of a small lobe by itself but keeps a large
+    one (power-k's) rolled; marked, every lobe's loop is unrolled, so the
+    static counts are those of every light. The GL benches' sources stay
+    unmarked (GLSL 3.30 drivers need not know the extension).
+
+    Examples
+    --------
+    >>> src = unrolled(fragment_source("exact", "uniform", 4, marked=False))
+    >>> "[[unroll]] for (int i = 0; i < 4; ++i)" in src and "#extension GL_EXT_control_flow_attributes" in src
+    True
+    """
+    marked, count = _LOOP.subn(r"\1[[unroll]] \2", source)
+    if count != 1 or not marked.startswith("#version"):
+        raise ValueError(f"expected one light loop after a #version line in the bench shader, found {count} loops")
+    version, rest = marked.split("\n", 1)
+    return f"{version}\n#extension GL_EXT_control_flow_attributes : require\n{rest}"
 
 
 def compute_source(model: str | None, variant: str, lights: int) -> str:

@@ -16,6 +16,8 @@
  *                       "statistics": {NAME: VALUE, ...}, "assembly": TEXT}, ...]}
  *
  * or {"error": TEXT}. The first line printed, before any job, is {"device": NAME, "driver": INFO}.
+ * Before each job a line "cubicbrdf-job N" goes to stderr, so that what the driver writes there
+ * (ACO_DEBUG=perfinfo: its cost model's resource usage) can be told apart by job.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -285,7 +287,9 @@ int main(void) {
     fflush(stdout);
 
     char line[4096];
-    while (fgets(line, sizeof line, stdin)) {
+    for (int job = 0; fgets(line, sizeof line, stdin); ++job) {
+        fprintf(stderr, "cubicbrdf-job %d\n", job);
+        fflush(stderr);
         char kind[8], a[1024], b[1024], c[1024];
         int n = sscanf(line, "%7s %1023s %1023s %1023s", kind, a, b, c);
         if (n == 3 && strcmp(kind, "comp") == 0) compute_job(a, b);
