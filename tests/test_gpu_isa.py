@@ -57,7 +57,8 @@ def test_pow_is_two_transcendentals_a_light_and_poly8_none(amd, arch):
             assert entry("poly8", 1)["marginal"]["counts"]["valu"] > entry("exact", 1)["marginal"]["counts"]["valu"]
             # the light loop is unrolled (no branch left) and ACO's resource usage was read back
             assert entry("poly8", 4)["branches"] == 0 and entry("poly8", 4)["aco_usage"]["valu"] > 0
-            assert entry("exact", 4)["marginal"]["aco_usage"]["valu_complex"] > 0  # the transcendental unit
+            # pow's transcendentals occupy the transcendental unit (RDNA) or the VALU itself (GCN5)
+            assert entry("exact", 4)["marginal"]["aco_usage"]["valu" if arch == "gfx900" else "valu_complex"] > 0
         assert _per_light(table, "exact", variant, "transcendental") == 2
         assert _per_light(table, "poly8", variant, "transcendental") == 0
         assert table["exact"][variant]["lights"]["4"]["ratio_to_pow"] == 1.0
