@@ -256,7 +256,7 @@ def _nvidia_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple
         out[arch] = _arch_table(raw, keys, variants, lights, ("compute",))
         out[arch]["target"] = {
             "vendor": "NVIDIA", "isa": "PTX (virtual ISA; not SASS, which ptxas makes from it)",
-            "compiler": f"{_nvidia.CLANG} NVPTX, -O3 -ffast-math -fno-associative-math (as nvcc -use_fast_math: no reassociation), loops fully unrolled", "stages": ["compute"],
+            "compiler": f"{_nvidia.CLANG} NVPTX, -O3, fast maths as nvcc -use_fast_math (ftz, approximate division and functions, no reassociation), loops fully unrolled", "stages": ["compute"],
             "libdevice": None if library is None else str(library),
             "not_exported": {"per_fragment": [k for k in keys if not cuda_has_from_n(k)],
                              "why": "the CUDA export ships the from_n of the stable forms only"},

@@ -138,10 +138,14 @@ def libdevice() -> Path | None:
 
 
 def compile_ptx(source: str, arch: str, library: Path | None) -> str:
-    """PTX of CUDA ``source`` for ``arch`` from clang (``-O3 -ffast-math``, loops fully unrolled), or raise.
+    """PTX of CUDA ``source`` for ``arch`` from clang, or raise.
 
-    Loops are unrolled in full (``-mllvm -unroll-threshold``) as RADV's NIR
-    unrolls the same light loop, so that each light's instructions appear.
+    The options mirror ``nvcc -use_fast_math`` (flush denormals to zero;
+    ``x / y`` as ``div.approx``, nvcc's ``__fdividef``: ``-nvptx-prec-divf32=0``;
+    contractions to FMA, no reassociation) and the maths functions are their
+    approximate instructions (``cuda_prelude.h``). Loops are unrolled in
+    full (``-unroll-threshold``), as the light loop is on the AMD side, so
+    that each light's instructions appear.
     """
     clang = shutil.which(CLANG)
     if clang is None:
@@ -156,7 +160,7 @@ def compile_ptx(source: str, arch: str, library: Path | None) -> str:
                   if library is not None else [])
         cmd = [clang, "-x", "cuda", "--cuda-device-only", f"--cuda-gpu-arch={arch}", "-S", "-O3", "-nocudainc",
                "-nocudalib", "-ffast-math", "-fno-associative-math", "-fcuda-flush-denormals-to-zero", "-std=c++17", "-w",
-               "-Wno-unknown-cuda-version", "-mllvm", "-unroll-threshold=1000000", *linked,
+               "-Wno-unknown-cuda-version", "-mllvm", "-unroll-threshold=1000000", "-mllvm", "-nvptx-prec-divf32=0", *linked,
                "-include", str(Path(tmp) / "prelude.h"), "-o", str(out), str(src)]
         res = subprocess.run(cmd, capture_output=True, text=True, check=False)
         if res.returncode:
