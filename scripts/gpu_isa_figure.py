@@ -26,7 +26,7 @@ def main(isa_json: str, directory: str, lights: str = "64") -> None:
     isa = json.loads(Path(isa_json).read_text())["gpu_isa"]
     archs = list(isa)
     models = [m for m in isa[archs[0]] if m not in ("baseline", "target", "exact")]
-    fig, axes = plt.subplots(2, 1, figsize=(12, 7.5), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(13, 7.5), sharex=True)
     width = 0.8 / len(models)
     for ax, variant, title in zip(axes, ("uniform", "per_fragment"), ("n uniform (struct loaded once)",
                                                                       "n per pixel (coefficients from from_n)")):
@@ -34,7 +34,10 @@ def main(isa_json: str, directory: str, lights: str = "64") -> None:
             ratios = [isa[a][model].get(variant, {}).get("lights", {}).get(lights, {}).get("ratio_to_pow")
                       for a in archs]
             xs = np.arange(len(archs)) + (i - (len(models) - 1) / 2) * width
-            ax.bar(xs, [np.nan if r is None else r for r in ratios], width, color=COLOURS[model], label=model)
+            # the registry gives a model's forms one colour: the monomial forms hatched, the power-k presets shaded
+            shade = 0.55 + 0.45 * (i % 2) if model.startswith("power_k") else 1.0
+            ax.bar(xs, [np.nan if r is None else r for r in ratios], width, color=COLOURS[model], alpha=shade,
+                   hatch="//" if model.endswith(":monomial") else None, edgecolor="white", linewidth=0.3, label=model)
         ax.axhline(1.0, color="black", lw=1)
         ax.set_yscale("log")
         ax.set_ylabel("marginal cost / pow's")
@@ -43,7 +46,7 @@ def main(isa_json: str, directory: str, lights: str = "64") -> None:
     labels = [f"{a}\n{'ACO estimate' if isa[a]['target']['vendor'] == 'AMD' else 'PTX pipe bound (not SASS)'}"
               for a in archs]
     axes[1].set_xticks(np.arange(len(archs)), labels)
-    axes[0].legend(ncol=5, fontsize=8, loc="upper left")
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     out = Path(directory)
     for suffix in ("png", "svg"):

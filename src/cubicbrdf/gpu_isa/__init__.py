@@ -303,7 +303,8 @@ def measure(models: Sequence[str] | None = None, archs: Sequence[str] | None = N
         "inverse_throughput", "marginal": {"counts", "inverse_throughput", ...},
         "ratio_to_pow", "ratio_to_pow_alone"}``. AMD classes: valu, transcendental, salu, memory,
         other, total (plus ``sgprs``, ``aco_instructions``, ``branches``,
-        ``aco_usage``: ACO's resource cycles, and the other stage under its name); NVIDIA classes: fp32, mufu, division, memory,
+        ``aco_usage``: ACO's resource cycles, ``waves_per_simd``: occupancy,
+        and the other stage under its name); NVIDIA classes: fp32, mufu, division, memory,
         call, other, total (PTX instructions), with ``divisions``,
         ``pipe_cycles`` and, where a maths function has no PTX here,
         ``unresolved_calls`` (then ``ratio_to_pow`` is None); NVIDIA has no

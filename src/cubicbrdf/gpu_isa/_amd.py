@@ -214,7 +214,9 @@ def _perf_info(stderr: str) -> dict[int, list[dict[str, float]]]:
 
 
 def stage_entry(result: dict[str, Any], stage_bit: int) -> dict[str, Any]:
-    """counts, vgprs, sgprs, latency, inverse_throughput (and ACO's instruction count) of one stage's executable."""
+    """counts, vgprs, sgprs, latency, inverse_throughput, ACO's instruction count and occupancy
+    (``waves_per_simd``: "Subgroups per SIMD", limited by the registers), branches and ACO's resource usage
+    of one stage's executable."""
     if "error" in result:
         raise ISACompileError(result["error"])
     for exe in result["executables"]:
@@ -225,7 +227,7 @@ def stage_entry(result: dict[str, Any], stage_bit: int) -> dict[str, Any]:
             assembly = exe["assembly"] or ""
             return {"counts": classify(assembly), "vgprs": stats.get("VGPRs"), "sgprs": stats.get("SGPRs"),
                     "latency": stats.get("Latency"), "inverse_throughput": stats.get("Inverse Throughput"),
-                    "aco_instructions": stats.get("Instructions"),
+                    "aco_instructions": stats.get("Instructions"), "waves_per_simd": stats.get("Subgroups per SIMD"),
                     "branches": len(re.findall(r"^\s*s_(c?branch)\w*", assembly, re.M)),
                     "aco_usage": {k: v for k, v in usage[0].items() if k not in ("wave64_per_cycle", "max_utilization")}
                     if usage else None, "assembly": assembly}
