@@ -16,10 +16,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from cubicbrdf.plotting import COLOURS  # noqa: E402
+from cubicbrdf.plotting import COLOURS
 
 
 def main(isa_json: str, directory: str, lights: str = "64") -> None:

@@ -60,6 +60,7 @@ from ._sources import (
     cuda_has_from_n,
     cuda_source,
     fragment_source,
+    has_from_n,
     kernel_name,
 )
 
@@ -146,8 +147,9 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
                  stages: tuple[str, ...], cache_dir: Path, workers: int) -> dict[str, Any]:
     _amd.radv_icd()  # the driver's absence, named before any compile
     helper = _amd.helper_path(cache_dir)
+    no_from_n = [key for key in keys if not has_from_n(key)]  # coefficients from the host only: no per-pixel n
     shaders = [(key, variant, count, stage) for key in (None, *keys) for variant in variants
-               for count in lights for stage in stages]
+               for count in lights for stage in stages if not (variant == "per_fragment" and key in no_from_n)]
     out: dict[str, Any] = {}
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(workers) as pool:
         directory = Path(tmp)
@@ -186,7 +188,7 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
         out[arch]["target"] = {"vendor": "AMD", "isa": "AMD GCN/RDNA machine code (ACO disassembly)",
                                "device": device["device"], "driver": device["driver"],
                                "radv_force_family": _amd.FAMILIES[arch], "compiler": "Mesa RADV ACO",
-                               "stages": list(stages),
+                               "stages": list(stages), "no_from_n": no_from_n,
                                "latency": "ACO's static estimate, cycles of one wave",
                                "inverse_throughput": "ACO's static estimate, cycles of one wave"}
     return out

@@ -97,6 +97,23 @@ def kernel_name(model: str | None, variant: str) -> str:
     return f"cubicbrdf_alu_{name}" + ("_per_thread" if variant == "per_fragment" else "")
 
 
+def has_from_n(model: str) -> bool:
+    """Whether ``model`` has an in-shader from_n (without one, no n-per-pixel shader: host coefficients only).
+
+    Examples
+    --------
+    >>> has_from_n("poly8")
+    True
+    """
+    from ..glsl.in_shader import from_n_call
+
+    try:
+        from_n_call(model)
+    except ValueError:
+        return False
+    return True
+
+
 def _cuda_export() -> str:
     from ..glsl.export import export_source
 
@@ -113,10 +130,9 @@ def cuda_has_from_n(model: str) -> bool:
     """
     from ..glsl.in_shader import from_n_call
 
-    try:
-        function = from_n_call(model).split("(", 1)[0]
-    except ValueError:  # no in-shader from_n at all
+    if not has_from_n(model):
         return False
+    function = from_n_call(model).split("(", 1)[0]
     return re.search(rf"\b{function}\(", _cuda_export()) is not None
 
 
