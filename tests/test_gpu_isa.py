@@ -130,3 +130,16 @@ def test_spirv_descriptors_are_read_from_the_module(cache, tmp_path):
     spv = _amd.spirv(source, "comp", tmp_path, "probe")
     kinds = sorted(item.split(":")[1] for item in _amd.descriptor_bindings(spv).split(","))
     assert kinds == ["sampler", "ssbo", "ubo"]  # u_n, the output buffer, the loose uniforms' block
+
+
+def test_a_compiler_that_dies_is_an_error_naming_the_model_and_the_architecture(monkeypatch, tmp_path, cache):
+    # a stand-in helper: makes the device, then dies on the first pipeline as an ACO assertion would
+    fake = tmp_path / "helper"
+    fake.write_text('#!/bin/sh\necho \'{"device": "Null hardware (RADV NAVI21)", "driver": "Mesa"}\'\n'
+                    'echo "aco: assertion failed" >&2\nexit 134\n')
+    fake.chmod(0o755)
+    monkeypatch.setattr(_amd, "helper_path", lambda cache_dir: fake)
+    with pytest.raises(gpu_isa.ISACompileError,
+                       match=r"model 'baseline' \(uniform n, 1 lights, fragment shader\) does not compile for gfx1030: "
+                             r"the compiler died \(exit 134\): .*aco: assertion failed"):
+        gpu_isa.measure(["poly8"], archs=("gfx1030",), lights=(1,), variants=("uniform",), stages=("fragment",))

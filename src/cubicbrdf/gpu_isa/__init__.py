@@ -172,6 +172,7 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
         runs = dict(zip(archs, pool.map(lambda arch: _amd.run_helper(helper, arch, jobs), archs)))
     for arch, (device, results) in runs.items():
         raw: dict[tuple[Any, ...], dict[str, Any]] = {}
+        # where the compiler died, run_helper's last result is the error of the job it died on
         for (key, variant, count, stage), result in zip(shaders, results):
             try:
                 entry = _amd.stage_entry(result, _STAGE_BITS[stage])
@@ -180,10 +181,6 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
                                       f"does not compile for {arch}: {exc}") from None
             entry.pop("assembly")
             raw[key, variant, count, stage] = entry
-        if len(results) < len(shaders):  # the helper died: the first job without a result names the culprit
-            key, variant, count, stage = shaders[len(results) - 1]
-            raise ISACompileError(f"model {key or 'baseline'!r} ({variant} n, {count} lights, {stage} shader) does not "
-                                  f"compile for {arch}: {results[-1]['error']}")
         out[arch] = _arch_table(raw, keys, variants, lights, stages)
         out[arch]["target"] = {"vendor": "AMD", "isa": "AMD GCN/RDNA machine code (ACO disassembly)",
                                "device": device["device"], "driver": device["driver"],
