@@ -24,7 +24,12 @@ Each shader has a baseline twin that does everything but the lobe (it sums
 the cosines); a model's **marginal** cost is its shader's figure minus the
 baseline's, and **ratio_to_pow** is its marginal inverse throughput (AMD)
 or pipe-bound cycles (NVIDIA) over that of ``exact`` (pow) in the same
-variant and light count. Two variants: ``uniform`` (host coefficients, the
+variant and light count. ACO's inverse throughput is the busiest of its
+resources (VALU issue, the transcendental unit, SALU, memory...) or the
+latency over the waves in flight; a lobe whose work lands on a resource the
+rest of the shader leaves idle costs little there. **ratio_to_pow_alone**
+divides the lobe's own busiest resource (marginal cycles; on NVIDIA its
+busiest pipe) by pow's: the lobe as if nothing else competed. Two variants: ``uniform`` (host coefficients, the
 struct loaded once per fragment) and ``per_fragment`` (n per fragment, the
 coefficients from the model's in-shader ``from_n``).
 
@@ -55,6 +60,7 @@ from ._sources import (
     cuda_has_from_n,
     cuda_source,
     fragment_source,
+    has_from_n,
     kernel_name,
 )
 
@@ -68,7 +74,8 @@ NVIDIA_ARCHS = _nvidia.ARCHS
 ARCHS = (*AMD_ARCHS, *NVIDIA_ARCHS)
 STAGES = ("fragment", "compute")
 _STAGE_BITS = {"fragment": 0x10, "compute": 0x20}  # VkShaderStageFlagBits
-_SUMMARY = ("counts", "vgprs", "latency", "inverse_throughput")
+_RESOURCES = ("salu_smem", "branch_sendmsg", "valu", "valu_complex", "lds", "export_gds", "vmem")
+"""ACO's cost-model resources (``ACO_DEBUG=perfinfo``): cycles each is busy for one wave."""
 
 
 def default_cache_dir() -> Path:
@@ -105,18 +112,34 @@ def _difference(entry: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:
             out[key] = entry[key] - base[key]
     if "pipe_cycles" in entry:
         out["pipe_cycles"] = {k: v - base["pipe_cycles"][k] for k, v in entry["pipe_cycles"].items()}
+    if entry.get("aco_usage") and base.get("aco_usage"):
+        out["aco_usage"] = {k: entry["aco_usage"][k] - base["aco_usage"].get(k, 0.0) for k in _RESOURCES
+                            if k in entry["aco_usage"]}
     return out
+
+
+def _alone(marginal: dict[str, Any]) -> float | None:
+    """The lobe's own bound: its busiest resource's marginal cycles (ACO usage; PTX pipes), as if nothing else ran."""
+    if "aco_usage" in marginal:
+        return max(marginal["aco_usage"].values())
+    if "pipe_cycles" in marginal:
+        return max(v for k, v in marginal["pipe_cycles"].items() if k != "pipe_bound")
+    return None
 
 
 def _with_ratios(table: dict[str, dict[str, Any]], baseline: dict[str, Any]) -> None:
     """Add marginal (against ``baseline``) and ratio_to_pow (against ``exact``) to every model's entry in ``table``."""
     for entry in table.values():
         entry["marginal"] = _difference(entry, baseline)
-    pow_cost = table["exact"]["marginal"].get("inverse_throughput")
-    for entry in table.values():
-        cost = entry["marginal"].get("inverse_throughput")
+    def ratio(cost: float | None, pow_cost: float | None, entry: dict[str, Any]) -> float | None:
         ok = cost is not None and pow_cost is not None and pow_cost > 0 and not entry.get("unresolved_calls")
-        entry["ratio_to_pow"] = cost / pow_cost if ok else None
+        return cost / pow_cost if ok else None
+
+    pow_marginal = table["exact"]["marginal"]
+    for entry in table.values():
+        entry["ratio_to_pow"] = ratio(entry["marginal"].get("inverse_throughput"),
+                                      pow_marginal.get("inverse_throughput"), entry)
+        entry["ratio_to_pow_alone"] = ratio(_alone(entry["marginal"]), _alone(pow_marginal), entry)
 
 
 # ----------------------------------------------------------------------------- AMD
@@ -124,8 +147,9 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
                  stages: tuple[str, ...], cache_dir: Path, workers: int) -> dict[str, Any]:
     _amd.radv_icd()  # the driver's absence, named before any compile
     helper = _amd.helper_path(cache_dir)
+    no_from_n = [key for key in keys if not has_from_n(key)]  # coefficients from the host only: no per-pixel n
     shaders = [(key, variant, count, stage) for key in (None, *keys) for variant in variants
-               for count in lights for stage in stages]
+               for count in lights for stage in stages if not (variant == "per_fragment" and key in no_from_n)]
     out: dict[str, Any] = {}
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(workers) as pool:
         directory = Path(tmp)
@@ -148,6 +172,7 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
         runs = dict(zip(archs, pool.map(lambda arch: _amd.run_helper(helper, arch, jobs), archs)))
     for arch, (device, results) in runs.items():
         raw: dict[tuple[Any, ...], dict[str, Any]] = {}
+        # where the compiler died, run_helper's last result is the error of the job it died on
         for (key, variant, count, stage), result in zip(shaders, results):
             try:
                 entry = _amd.stage_entry(result, _STAGE_BITS[stage])
@@ -156,15 +181,11 @@ def _amd_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple[in
                                       f"does not compile for {arch}: {exc}") from None
             entry.pop("assembly")
             raw[key, variant, count, stage] = entry
-        if len(results) < len(shaders):  # the helper died: the first job without a result names the culprit
-            key, variant, count, stage = shaders[len(results) - 1]
-            raise ISACompileError(f"model {key or 'baseline'!r} ({variant} n, {count} lights, {stage} shader) does not "
-                                  f"compile for {arch}: {results[-1]['error']}")
         out[arch] = _arch_table(raw, keys, variants, lights, stages)
         out[arch]["target"] = {"vendor": "AMD", "isa": "AMD GCN/RDNA machine code (ACO disassembly)",
                                "device": device["device"], "driver": device["driver"],
                                "radv_force_family": _amd.FAMILIES[arch], "compiler": "Mesa RADV ACO",
-                               "stages": list(stages),
+                               "stages": list(stages), "no_from_n": no_from_n,
                                "latency": "ACO's static estimate, cycles of one wave",
                                "inverse_throughput": "ACO's static estimate, cycles of one wave"}
     return out
@@ -201,7 +222,7 @@ def _ptx_entry(body: str) -> dict[str, Any]:
     mix = _nvidia.classify(body)
     cycles = _nvidia.pipe_cycles(mix["counts"], mix["divisions"])
     entry = {"counts": mix["counts"], "divisions": mix["divisions"], "vgprs": None, "latency": None,
-             "inverse_throughput": cycles["pipe_bound"], "pipe_cycles": cycles}
+             "inverse_throughput": cycles["pipe_bound"], "pipe_cycles": cycles, "branches": _nvidia.branches(body)}
     if mix["calls"]:
         entry["unresolved_calls"] = mix["calls"]
     return entry
@@ -234,7 +255,7 @@ def _nvidia_measure(keys: tuple[str, ...], archs: tuple[str, ...], lights: tuple
         out[arch] = _arch_table(raw, keys, variants, lights, ("compute",))
         out[arch]["target"] = {
             "vendor": "NVIDIA", "isa": "PTX (virtual ISA; not SASS, which ptxas makes from it)",
-            "compiler": f"{_nvidia.CLANG} NVPTX, -O3 -ffast-math -fno-associative-math (as nvcc -use_fast_math: no reassociation), loops fully unrolled", "stages": ["compute"],
+            "compiler": f"{_nvidia.CLANG} NVPTX, -O3, fast maths as nvcc -use_fast_math (ftz, approximate division and functions, no reassociation), loops fully unrolled", "stages": ["compute"],
             "libdevice": None if library is None else str(library),
             "not_exported": {"per_fragment": [k for k in keys if not cuda_has_from_n(k)],
                              "why": "the CUDA export ships the from_n of the stable forms only"},
@@ -279,9 +300,10 @@ def measure(models: Sequence[str] | None = None, archs: Sequence[str] | None = N
         "baseline": {variant: {"lights": {"<count>": figures}}}, "target": {...}}}``
         with ``entry`` = ``{"counts": {class: n}, "vgprs", "latency",
         "inverse_throughput", "marginal": {"counts", "inverse_throughput", ...},
-        "ratio_to_pow"}``. AMD classes: valu, transcendental, salu, memory,
-        other, total (plus ``sgprs``, ``aco_instructions`` and the other
-        stage under its name); NVIDIA classes: fp32, mufu, division, memory,
+        "ratio_to_pow", "ratio_to_pow_alone"}``. AMD classes: valu, transcendental, salu, memory,
+        other, total (plus ``sgprs``, ``aco_instructions``, ``branches``,
+        ``aco_usage``: ACO's resource cycles, ``waves_per_simd``: occupancy,
+        and the other stage under its name); NVIDIA classes: fp32, mufu, division, memory,
         call, other, total (PTX instructions), with ``divisions``,
         ``pipe_cycles`` and, where a maths function has no PTX here,
         ``unresolved_calls`` (then ``ratio_to_pow`` is None); NVIDIA has no
