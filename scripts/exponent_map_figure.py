@@ -20,7 +20,8 @@ from cubicbrdf.render.compare import compose_grid
 from cubicbrdf.render.exponent_maps import pattern_map
 from cubicbrdf.render.gl import Renderer
 from cubicbrdf.render.meshes import teapot_mesh, torus_mesh
-from cubicbrdf.render.scene import Camera, Light, Material, Scene, SceneObject, Sphere, builtin_scene, _transform
+from cubicbrdf.render.scene import Camera, Light, Material, Scene, SceneObject, Sphere, builtin_scene
+from cubicbrdf.render.scene.model import _transform
 from cubicbrdf.render.tonemap import to_srgb8
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "figures" / "render-exponent-maps.png"

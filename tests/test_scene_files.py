@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 
 from cubicbrdf.cli import main
-from cubicbrdf.render import meshes, scene
+from cubicbrdf.render import meshes
 from cubicbrdf.render.meshes import MeshFileError, load_mesh_file
+from cubicbrdf.render.scene import files as scene_files
 from cubicbrdf.render.scene import load_scene, load_scene_file
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "scene.toml"
@@ -189,7 +190,7 @@ def test_what_still_loads(tmp_path):
 
 
 def test_scene_file_size_limit(tmp_path, monkeypatch):
-    monkeypatch.setattr(scene, "MAX_SCENE_FILE_BYTES", 100)
+    monkeypatch.setattr(scene_files, "MAX_SCENE_FILE_BYTES", 100)
     path = tmp_path / "long.toml"
     path.write_bytes(b"# " + b"x" * 200 + b"\n")
     with pytest.raises(ValueError, match=r"long\.toml.*limit is 100 bytes"):

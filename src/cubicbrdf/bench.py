@@ -376,7 +376,7 @@ def bench_mesh_load(sizes: Sequence[int] = MESH_LOAD_SIZES, renderer: Any = None
     from pathlib import Path
 
     from .render.meshes import load_mesh_file, torus_mesh
-    from .render.scene import Camera, Light, Material, Scene, SceneObject, _transform
+    from .render.scene.model import Camera, Light, Material, Scene, SceneObject, _transform
 
     out: dict[str, dict[str, float]] = {}
     with tempfile.TemporaryDirectory(dir=directory) as tmp:

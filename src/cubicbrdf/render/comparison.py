@@ -350,7 +350,7 @@ def compare_models(scene: Any, models: Sequence[Any], *, backend: Backend, width
 
 def _object_report(scene: Any, n: float | None, object_index: np.ndarray) -> list[dict[str, Any]]:
     """Per object: what gives its exponent, and how many pixels show it."""
-    from .scene import Sphere
+    from .scene.model import Sphere
 
     counts = np.bincount(object_index[object_index >= 0].ravel(), minlength=len(scene.objects))
     report = []

@@ -38,8 +38,8 @@ import numpy as np
 from ..physical import brdf, phong_brdf
 from ..shading import shade
 from .exponent_maps import sphere_uv
-from .limits import check_render_exponents
-from .scene import Scene, Sphere, check_size
+from .limits import check_render_exponents, check_size
+from .scene.model import Scene, Sphere
 
 __all__ = ["CpuRenderResult", "cpu_unsupported", "render_cpu"]
 

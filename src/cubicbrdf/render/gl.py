@@ -50,11 +50,11 @@ import numpy as np
 from ..glsl import library_source, shader_lobe, shader_uniforms
 from ..lobes import resolve_model
 from .context import describe_context, supported_samples
-from .limits import check_render_exponents
+from .limits import check_render_exponents, check_size
 from .resources import GLResources, shader_file
 from .meshes import Mesh, sphere_proxy_mesh
 from .exponent_maps import ExponentMap
-from .scene import MAX_LIGHTS, Material, Scene, Sphere, check_size
+from .scene.model import MAX_LIGHTS, Material, Scene, Sphere
 
 __all__ = ["RenderResult", "Renderer", "time_frames"]
 
