@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from cubicbrdf.render.compare import compose_grid
+from cubicbrdf.render.image_diff import compose_grid
 from cubicbrdf.render.exponent_maps import pattern_map
 from cubicbrdf.render.gl import Renderer
 from cubicbrdf.render.meshes import teapot_mesh, torus_mesh

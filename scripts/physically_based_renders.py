@@ -20,7 +20,7 @@ import numpy as np
 
 os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1")  # before Dr.Jit starts
 
-from cubicbrdf.render.compare import compose_grid, difference_map
+from cubicbrdf.render.image_diff import compose_grid, difference_map
 from cubicbrdf.render.cpu import render_cpu
 from cubicbrdf.render.gl import Renderer
 from cubicbrdf.render.mitsuba import render_mitsuba

@@ -19,7 +19,7 @@ from hypothesis.extra.numpy import arrays
 from PIL import Image
 
 from cubicbrdf import exponent_from_roughness
-from cubicbrdf.render.comparison import Backend, compare_models
+from cubicbrdf.render.model_comparison import Backend, compare_models
 from cubicbrdf.render.cpu import render_cpu
 from cubicbrdf.render.exponent_maps import (
     ExponentMap,

@@ -15,7 +15,7 @@ import pytest
 
 from cubicbrdf import LOBE_METHODS
 from cubicbrdf.glsl import SHADER_LOBES, library_source
-from cubicbrdf.render.compare import agreement
+from cubicbrdf.render.image_diff import agreement
 from cubicbrdf.render.cpu import render_cpu
 from cubicbrdf.render.gl import Renderer, _fragment_source, time_frames
 from cubicbrdf.render.scene import Camera, Light, Material, Scene, SceneObject, Sphere, builtin_scene, load_scene_file

@@ -156,7 +156,7 @@ def _load_scene_with_progress(spec: str):
 
 
 def _open_backend(requested: str | None, scene, samples: int, **mitsuba: Any):
-    from ..render.comparison import open_backend
+    from ..render.model_comparison import open_backend
     from ..render.context import GLUnavailableError
 
     try:
@@ -291,9 +291,9 @@ def _check_physical_options(args: argparse.Namespace) -> None:
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
                  frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
-    from ..render.comparison import compare_models, scene_for_model, turntable
+    from ..render.model_comparison import compare_models, scene_for_model, turntable
     from ..render.gl import time_frames
-    from ..render.comparison import model_label as _label
+    from ..render.model_comparison import model_label as _label
     from ..render.limits import check_render_exponents
     from ..render.scene import check_size
     from ..render.tonemap import TONEMAPS

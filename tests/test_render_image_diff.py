@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cubicbrdf.render.compare import (
+from cubicbrdf.render.image_diff import (
     agreement,
     compose_grid,
     difference_map,

@@ -1,4 +1,7 @@
-r"""Comparing renders: metrics against ``exact``, difference heat maps, labelled grids, highlight peaks.
+r"""How two images differ: metrics against ``exact``, difference heat maps, labelled grids, highlight peaks.
+
+The image side of a comparison; the workflow that renders the models is
+:mod:`cubicbrdf.render.model_comparison`.
 
 Metrics of a test image against the reference (:func:`image_metrics`):
 

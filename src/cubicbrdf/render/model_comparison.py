@@ -2,7 +2,8 @@ r"""The comparison workflow: one scene rendered with several lobe models, measur
 
 What ``cubicbrdf render`` does, as a library call::
 
-    from cubicbrdf.render import builtin_scene, compare_models, open_backend
+    from cubicbrdf.render.model_comparison import compare_models, open_backend
+    from cubicbrdf.render.scene import builtin_scene
 
     with open_backend("auto", builtin_scene("default")) as backend:
         result = compare_models(builtin_scene("default"), ["exact", "combined", "schlick"], backend=backend)
@@ -33,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from ..lobes import model_key, parse_model_name
-from .compare import compose_grid, difference_map, image_metrics, nice_ceiling, region_metrics
+from .image_diff import compose_grid, difference_map, image_metrics, nice_ceiling, region_metrics
 from .context import GLUnavailableError
 from .tonemap import to_srgb8
 
@@ -195,10 +196,10 @@ class Comparison:
     linear, images8 : dict
         Per label: the linear float32 image and its 8-bit sRGB version.
     differences : dict
-        Per label other than ``exact``: :func:`~cubicbrdf.render.compare.difference_map` against it.
+        Per label other than ``exact``: :func:`~cubicbrdf.render.image_diff.difference_map` against it.
     metrics : dict
-        Per label other than ``exact``: :func:`~cubicbrdf.render.compare.image_metrics`, plus
-        ``mapped_pixels`` (:func:`~cubicbrdf.render.compare.region_metrics` over the pixels of
+        Per label other than ``exact``: :func:`~cubicbrdf.render.image_diff.image_metrics`, plus
+        ``mapped_pixels`` (:func:`~cubicbrdf.render.image_diff.region_metrics` over the pixels of
         objects with an exponent map) when the scene has any.
     render_ms : dict
         Per label: wall-clock milliseconds of its render (the first compiles shaders).

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cubicbrdf.render.compare import difference_map, image_metrics
-from cubicbrdf.render.comparison import compare_models, model_label, open_backend, turntable
+from cubicbrdf.render.image_diff import difference_map, image_metrics
+from cubicbrdf.render.model_comparison import compare_models, model_label, open_backend, turntable
 from cubicbrdf.render.scene import builtin_scene
 
 SPHERES = builtin_scene("spheres")
