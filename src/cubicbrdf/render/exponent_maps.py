@@ -262,6 +262,19 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
     """
     convention = check_choice(convention, EXPONENT_CONVENTIONS, what="convention")
     path = Path(path)
+    _check_map_path(path)
+    width, height, depth, colour = _png_header(path)
+    bands = _check_png_format(str(path), width, height, depth, colour)
+    channel = _map_channel(str(path), colour, bands, channel)
+    pixels = _decode_png(path, bands, channel, (height, width))
+    scale = 65535.0 if depth == 16 else 255.0
+    values = pixels.astype(np.float64) / scale
+    source = f"{path.name} ({depth}-bit{', channel ' + channel if len(bands) > 1 else ''})"
+    return ExponentMap(values, convention, source)
+
+
+def _check_map_path(path: Path) -> None:
+    """A ``.png`` path to a regular file (a FIFO would block the read)."""
     name = str(path)
     if path.suffix.lower() != ".png":
         raise ValueError(f"exponent map {name!r} must be a .png file (8-bit, or 16-bit greyscale)")
@@ -269,7 +282,10 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
         if path.exists():
             raise ValueError(f"exponent map {name!r} is not a regular file")
         raise FileNotFoundError(f"exponent map {name!r} does not exist")
-    width, height, depth, colour = _png_header(path)
+
+
+def _check_png_format(name: str, width: int, height: int, depth: int, colour: int) -> str:
+    """Refuse sizes, colour types and bit depths that are not maps; the bands of the rest (``"l"``, ``"rgb"``, ...)."""
     if width < 1 or height < 1 or max(width, height) > MAX_MAP_SIDE:
         raise ValueError(f"exponent map {name!r} is {width}x{height}; " + ("a side of 0 pixels is no image"
                          if min(width, height) < 1 else f"the largest side is {MAX_MAP_SIDE} (MAX_MAP_SIDE)"))
@@ -282,7 +298,12 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
     if depth not in (8, 16) or (depth == 16 and colour != 0):
         raise ValueError(f"exponent map {name!r} is a {depth}-bit {kind} PNG; maps are 8-bit (greyscale, greyscale + alpha, RGB, RGBA) "
                          f"or 16-bit greyscale")
-    bands = {0: "l", 2: "rgb", 4: "la", 6: "rgba"}[colour]
+    return {0: "l", 2: "rgb", 4: "la", 6: "rgba"}[colour]
+
+
+def _map_channel(name: str, colour: int, bands: str, channel: str | None) -> str:
+    """The channel to read: ``l`` by default for greyscale, required for RGB and RGBA, and one the file has."""
+    kind = _COLOUR_TYPES[colour]
     if channel is None:
         if colour in (2, 6):
             raise ValueError(f"exponent map {name!r} is {kind}: say which channel holds the values "
@@ -292,8 +313,14 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
     if channel not in bands:
         raise ValueError(f"exponent map {name!r} ({kind}) has no channel {channel!r}; it has "
                          f"{', '.join(map(repr, bands))}")
+    return channel
+
+
+def _decode_png(path: Path, bands: str, channel: str, shape: tuple[int, int]) -> np.ndarray:
+    """The (height, width) integer pixels of ``channel``, decoded with Pillow."""
     from PIL import Image
 
+    name = str(path)
     try:
         with Image.open(path) as im:
             im.load()
@@ -302,12 +329,9 @@ def load_exponent_map(path: str | os.PathLike, convention: str = DEFAULT_CONVENT
         raise ValueError(f"exponent map {name!r} could not be decoded ({' '.join(str(exc).split())})") from exc
     if pixels.ndim == 3:
         pixels = pixels[..., bands.index(channel)]
-    if pixels.shape != (height, width):  # pragma: no cover - Pillow disagreeing with the header
+    if pixels.shape != shape:  # pragma: no cover - Pillow disagreeing with the header
         raise ValueError(f"exponent map {name!r}: decoded shape {pixels.shape} differs from its header")
-    scale = 65535.0 if depth == 16 else 255.0
-    values = pixels.astype(np.float64) / scale
-    source = f"{path.name} ({depth}-bit{', channel ' + channel if len(bands) > 1 else ''})"
-    return ExponentMap(values, convention, source)
+    return pixels
 
 
 # -- patterns -------------------------------------------------------------------------------------------

@@ -176,6 +176,25 @@ def _f4(values: Any) -> bytes:
     return np.asarray(values, dtype=np.float32).tobytes()
 
 
+def _frame_uniforms(scene: Scene, width: int, height: int) -> dict[str, bytes]:
+    """The uniforms every program of a frame shares: camera, ambient light and the lights."""
+    cam = scene.camera
+    view_proj = (cam.projection_matrix(width / height) @ cam.view_matrix()).astype(np.float32)
+    light_vec = np.zeros((MAX_LIGHTS, 4), np.float32)
+    light_rgb = np.zeros((MAX_LIGHTS, 4), np.float32)
+    for i, light in enumerate(scene.lights):
+        light_vec[i] = (*light.vector, 1.0 if light.kind == "point" else 0.0)
+        light_rgb[i, :3] = light.radiance
+    return {
+        "u_view_proj": view_proj.T.tobytes(),  # GLSL matrices are column-major
+        "u_eye": _f4(cam.eye),
+        "u_ambient": _f4(scene.ambient),
+        "u_light_count": np.int32(len(scene.lights)).tobytes(),
+        "u_light_vec": light_vec.tobytes(),
+        "u_light_rgb": light_rgb.tobytes(),
+    }
+
+
 class Renderer:
     """Draws :class:`~cubicbrdf.render.scene.Scene` objects into linear float images.
 
@@ -348,8 +367,24 @@ class Renderer:
             raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
         width, height = check_size(width, height, samples=self.samples, backend="gl")
         check_render_exponents(scene)
-        ctx = self.ctx
         # compile before touching framebuffers, so a shader error leaves nothing half done
+        draws = self._plan_draws(scene)
+        self._ensure_targets(width, height)
+        frame_uniforms = _frame_uniforms(scene, width, height)
+        self._clear_targets(scene, width, height)
+        done: set[tuple[str, bool, str | None, str]] = set()
+        for index, draw in enumerate(draws):
+            prog_key, prog = draw[1], draw[2]
+            if prog_key not in done:  # the frame's uniforms, once a program
+                for name, data in frame_uniforms.items():
+                    if name in prog:
+                        prog[name].write(data)
+                done.add(prog_key)
+            self._draw_object(index, draw, scene.shading)
+        return self._read_frame()
+
+    def _plan_draws(self, scene: Scene) -> list[tuple[Any, ...]]:
+        """Per object: (object, program key, program, lobe uniforms, mesh key, mesh), every program compiled."""
         draws = []
         for index, obj in enumerate(scene.objects):
             lobe_key, values = self._lobe_values(obj.material)
@@ -365,24 +400,11 @@ class Renderer:
             else:
                 mesh_key, mesh = id(obj.shape), obj.shape
             draws.append((obj, (lobe_key, sphere, convention, scene.shading), prog, values, mesh_key, mesh))
-        self._ensure_targets(width, height)
+        return draws
 
-        cam = scene.camera
-        view_proj = (cam.projection_matrix(width / height) @ cam.view_matrix()).astype(np.float32)
-        light_vec = np.zeros((MAX_LIGHTS, 4), np.float32)
-        light_rgb = np.zeros((MAX_LIGHTS, 4), np.float32)
-        for i, light in enumerate(scene.lights):
-            light_vec[i] = (*light.vector, 1.0 if light.kind == "point" else 0.0)
-            light_rgb[i, :3] = light.radiance
-        frame_uniforms = {
-            "u_view_proj": view_proj.T.tobytes(),  # GLSL matrices are column-major
-            "u_eye": _f4(cam.eye),
-            "u_ambient": _f4(scene.ambient),
-            "u_light_count": np.int32(len(scene.lights)).tobytes(),
-            "u_light_vec": light_vec.tobytes(),
-            "u_light_rgb": light_rgb.tobytes(),
-        }
-
+    def _clear_targets(self, scene: Scene, width: int, height: int) -> None:
+        """Bind the (multisampled) target, set the fixed state and clear colour, depth and object ids."""
+        ctx = self.ctx
         target = self._targets["ms_fbo"] if self.samples > 1 else self._targets["fbo"]
         target.use()
         ctx.viewport = (0, 0, width, height)
@@ -391,44 +413,44 @@ class Renderer:
         target.clear(*scene.background, 0.0, depth=1.0)
         self._targets["objects_fbo"].clear(0.0, 0.0, 0.0, 0.0)  # the background is object 0 - 1 = -1
         target.use()
-        done: set[tuple[str, bool, str | None, str]] = set()
-        for index, (obj, prog_key, prog, values, mesh_key, mesh) in enumerate(draws):
-            if prog_key not in done:
-                for name, data in frame_uniforms.items():
-                    if name in prog:
-                        prog[name].write(data)
-                done.add(prog_key)
-            m = obj.material
-            per_object = {
-                "u_k_a": m.k_a, "u_k_d": m.k_d, "u_k_s": m.k_s,
-                "u_diffuse": m.diffuse_color, "u_specular": m.specular_color,
-                "u_phong": 1.0 if m.cosine == "phong" else 0.0,
-                "u_object": float(index + 1),
-            }
-            if scene.shading == "physical":
-                per_object.update(self._physical_values(m))
-            if prog_key[1]:
-                per_object["u_sphere"] = (*obj.shape.center, obj.shape.radius)
-            for name, value in per_object.items():
-                if name in prog:
-                    prog[name].write(_f4(value))
-            if obj.mapped:
-                self._map_texture(obj.exponent_map).use(0)
-                prog["u_exponent_map"].value = 0
-                if scene.shading == "physical":
-                    prog["u_scale_table"].write(self._scale_table(m))
-                _, resolved = resolve_model(m.model, m.options)  # with the model's defaults (power_k's k = 4)
-                for name, value in resolved.items():
-                    if f"u_option_{name}" in prog:
-                        prog[f"u_option_{name}"].value = float(value)
-            else:
-                for field, value in values.items():
-                    name = f"u_lobe.{field}"
-                    if name in prog:  # a driver may drop a field the lobe does not read
-                        prog[name].value = float(value)
-            self._vao(prog_key, mesh_key, mesh).render()
+
+    def _draw_object(self, index: int, draw: tuple[Any, ...], shading: str) -> None:
+        """Set one object's material, exponent map or lobe uniforms and draw it."""
+        obj, prog_key, prog, values, mesh_key, mesh = draw
+        m = obj.material
+        per_object = {
+            "u_k_a": m.k_a, "u_k_d": m.k_d, "u_k_s": m.k_s,
+            "u_diffuse": m.diffuse_color, "u_specular": m.specular_color,
+            "u_phong": 1.0 if m.cosine == "phong" else 0.0,
+            "u_object": float(index + 1),
+        }
+        if shading == "physical":
+            per_object.update(self._physical_values(m))
+        if prog_key[1]:
+            per_object["u_sphere"] = (*obj.shape.center, obj.shape.radius)
+        for name, value in per_object.items():
+            if name in prog:
+                prog[name].write(_f4(value))
+        if obj.mapped:
+            self._map_texture(obj.exponent_map).use(0)
+            prog["u_exponent_map"].value = 0
+            if shading == "physical":
+                prog["u_scale_table"].write(self._scale_table(m))
+            _, resolved = resolve_model(m.model, m.options)  # with the model's defaults (power_k's k = 4)
+            for name, value in resolved.items():
+                if f"u_option_{name}" in prog:
+                    prog[f"u_option_{name}"].value = float(value)
+        else:
+            for field, value in values.items():
+                name = f"u_lobe.{field}"
+                if name in prog:  # a driver may drop a field the lobe does not read
+                    prog[name].value = float(value)
+        self._vao(prog_key, mesh_key, mesh).render()
+
+    def _read_frame(self) -> RenderResult:
+        """Resolve the samples and read the linear image, alpha and object index back (top row first)."""
         if self.samples > 1:
-            ctx.copy_framebuffer(self._targets["fbo"], self._targets["ms_fbo"])
+            self.ctx.copy_framebuffer(self._targets["fbo"], self._targets["ms_fbo"])
         self._targets["fbo"].read_into(self._readback, attachment=0, components=4, dtype="f4")
         self._targets["fbo"].read_into(self._object_readback, attachment=1, components=2, dtype="f4")
         flipped = self._readback[::-1]  # GL's row 0 is the bottom

@@ -585,6 +585,45 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
     """
     path = Path(path)
     name = str(path)
+    _check_mesh_path(path)
+    stages = ("reading", "merging vertices", "computing normals", "orienting faces")
+
+    def report(stage: int) -> None:
+        if progress is not None:
+            progress(f"{path.name}: {stages[stage]}" if stage < len(stages) else f"{path.name}: loaded", stage, len(stages))
+
+    report(0)
+    vertices, faces, uvs = _read_triangles(name)
+    report(1)
+    vertices, faces, uvs = _drop_unused_points(vertices, faces.astype(np.intp, copy=False), uvs)
+    points = _float32_points(name, vertices)
+    del vertices
+    unique, inverse = _merge_vertices(points)
+    corner_faces = faces
+    faces = inverse[faces]
+    del points
+    report(2)
+    positions, normals, uv_out, faces, face_n = _normals_and_uvs(unique.astype(np.float64), faces, uvs, inverse,
+                                                                 corner_faces)
+    del inverse, corner_faces
+    report(3)
+    try:
+        mesh = _orient_and_clean(positions, normals, faces, face_n, uvs=uv_out)
+    except ValueError as exc:
+        raise MeshFileError(f"mesh file {name!r}: {exc}") from exc
+    report(4)
+    return mesh
+
+
+def _check_triangle_count(name: str, count: int) -> None:
+    if count > MAX_MESH_TRIANGLES:
+        raise MeshFileError(f"mesh file {name!r} has {count} triangles; the limit is {MAX_MESH_TRIANGLES} "
+                            f"(MAX_MESH_TRIANGLES): simplify the mesh")
+
+
+def _check_mesh_path(path: Path) -> None:
+    """Extension, a regular file (a FIFO would block the read), size, and the header's triangle count, if any."""
+    name = str(path)
     suffix = path.suffix.lower()
     if suffix not in MESH_SUFFIXES:
         raise MeshFileError(f"mesh file {name!r}: unsupported extension {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
@@ -592,25 +631,17 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
         if path.exists():  # a folder, FIFO or device: reading a FIFO would wait for a writer forever
             raise MeshFileError(f"mesh file {name!r} is not a regular file")
         raise FileNotFoundError(f"mesh file {name!r} does not exist")
-    stages = ("reading", "merging vertices", "computing normals", "orienting faces")
-
-    def report(stage: int) -> None:
-        if progress is not None:
-            progress(f"{path.name}: {stages[stage]}" if stage < len(stages) else f"{path.name}: loaded", stage, len(stages))
-
-    def check_count(count: int) -> None:
-        if count > MAX_MESH_TRIANGLES:
-            raise MeshFileError(f"mesh file {name!r} has {count} triangles; the limit is {MAX_MESH_TRIANGLES} "
-                                f"(MAX_MESH_TRIANGLES): simplify the mesh")
-
     size = path.stat().st_size
     if size > MAX_MESH_FILE_BYTES:
         raise MeshFileError(f"mesh file {name!r} is {size / 2**30:.1f} GiB; the limit is "
                             f"{MAX_MESH_FILE_BYTES / 2**30:.0f} GiB (MAX_MESH_FILE_BYTES)")
     count = _binary_stl_count(path) if suffix == ".stl" else _ply_face_count(path) if suffix == ".ply" else None
     if count is not None:  # the header's count, checked before the parse (a polygon may make several triangles)
-        check_count(count)
-    report(0)
+        _check_triangle_count(name, count)
+
+
+def _read_triangles(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Parse the file with trimesh (``process=False``): vertices, faces and UVs of every part, joined."""
     import trimesh
 
     try:
@@ -623,41 +654,55 @@ def load_mesh_file(path: str | os.PathLike, *, progress: Callable[[str, int, int
         raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
     if len(faces) == 0:
         raise MeshFileError(f"mesh file {name!r} has no triangles (empty or corrupt)")
-    check_count(faces.shape[0])
-    report(1)
-    faces = faces.astype(np.intp, copy=False)
+    _check_triangle_count(name, faces.shape[0])
+    return vertices, faces, uvs
+
+
+def _drop_unused_points(vertices: np.ndarray, faces: np.ndarray,
+                        uvs: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """The points no face uses dropped, and the faces renumbered."""
     used = np.bincount(faces.ravel(), minlength=len(vertices)) > 0
-    if not used.all():  # unreferenced points are dropped
+    if not used.all():
         vertices = vertices[used]
         uvs = None if uvs is None else uvs[used]
         faces = (np.cumsum(used) - 1)[faces]
+    return vertices, faces, uvs
+
+
+def _float32_points(name: str, vertices: np.ndarray) -> np.ndarray:
+    """The points in float32, the precision they are merged and drawn in; non-finite ones refused."""
     with np.errstate(over="ignore", invalid="ignore"):
         points = vertices.astype(np.float32)
     if not np.isfinite(points).all():
         raise MeshFileError(f"mesh file {name!r} has non-finite vertex positions (or ones beyond float32's range)")
-    del vertices
-    unique, inverse = _merge_vertices(points)
-    corner_faces = faces
-    faces = inverse[faces]
-    del points
-    report(2)
-    positions = unique.astype(np.float64)
+    return points
+
+
+def _normals_and_uvs(positions: np.ndarray, faces: np.ndarray, uvs: np.ndarray | None, inverse: np.ndarray,
+                     corner_faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Smooth normals over the merged points, then the UVs: the file's (split at seams) or the fallback.
+
+    Returns positions, normals, UVs, faces and the face normals.
+    """
     face_n = _face_normals(positions, faces)
     normals = vertex_normals(positions, faces, face_n)
     if uvs is None:  # the documented fallback: a spherical projection in the file's coordinates
-        uv_out = spherical_projection_uv(positions)
-    else:  # normals are smooth across points shared by position; a UV seam splits the point again
-        uv32 = np.ascontiguousarray(uvs, dtype=np.float32)
-        keys = np.column_stack([inverse.astype(np.uint64), uv32.view(np.uint32).astype(np.uint64)])
-        split, first, again = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-        point = split[:, 0].astype(np.intp)
-        positions, normals, uv_out = positions[point], normals[point], uv32[first]
-        faces = again.reshape(-1)[corner_faces]
-    del inverse, corner_faces
-    report(3)
-    try:
-        mesh = _orient_and_clean(positions, normals, faces, face_n, uvs=uv_out)
-    except ValueError as exc:
-        raise MeshFileError(f"mesh file {name!r}: {exc}") from exc
-    report(4)
-    return mesh
+        return positions, normals, spherical_projection_uv(positions), faces, face_n
+    # normals are smooth across points shared by position; a UV seam splits the point again
+    positions, normals, uv_out, faces = _split_uv_seams(positions, normals, uvs, inverse, corner_faces)
+    return positions, normals, uv_out, faces, face_n
+
+
+def _split_uv_seams(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, inverse: np.ndarray,
+                    corner_faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One vertex per (merged point, float32 UV) pair: a point on a UV seam becomes two with one normal.
+
+    ``inverse`` maps the file's points to the merged ones, ``corner_faces``
+    are the faces over the file's points; returns positions, normals, UVs
+    and faces over the split vertices.
+    """
+    uv32 = np.ascontiguousarray(uvs, dtype=np.float32)
+    keys = np.column_stack([inverse.astype(np.uint64), uv32.view(np.uint32).astype(np.uint64)])
+    split, first, again = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    point = split[:, 0].astype(np.intp)
+    return positions[point], normals[point], uv32[first], again.reshape(-1)[corner_faces]
