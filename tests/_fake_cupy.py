@@ -1,4 +1,4 @@
-"""A stand-in for the few CuPy calls of cubicbrdf.bench_gpu that runs the bench's CUDA kernels on the CPU.
+"""A stand-in for the few CuPy calls of cubicbrdf.bench.gpu that runs the bench's CUDA kernels on the CPU.
 
 Test support only, and no GPU model: ``RawModule`` compiles the kernel source with g++ (nvcc's device-pass
 macros set, the execution-space qualifiers defined away, ``rsqrtf`` and ``__powf`` given their

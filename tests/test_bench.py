@@ -67,10 +67,10 @@ def _check_isa(isa, archs, models, count):
 
 
 def test_bench_isa_json_schema(tmp_path, capsys, monkeypatch, tmp_path_factory):
-    from cubicbrdf import gpu_isa
+    from cubicbrdf.bench import isa
 
     cache = tmp_path_factory.mktemp("isa_helper")
-    monkeypatch.setattr(gpu_isa, "default_cache_dir", lambda: cache)
+    monkeypatch.setattr(isa, "default_cache_dir", lambda: cache)
     out = tmp_path / "isa.json"
     argv = ["bench", "--quick", "--only", "isa", "--archs", "gfx1100,sm_90", "--models", "poly8", "--json", str(out)]
     assert main(argv) == 0
@@ -120,20 +120,21 @@ def test_bench_per_fragment_and_per_element_smoke(tmp_path, capsys, gl_context):
 
 
 def test_per_fragment_shaders_read_n_from_a_noise_texture():
-    from cubicbrdf.bench_varying_n import _model_shader, _per_fragment_source, gloss_noise
+    from cubicbrdf.bench.gloss import gloss_noise
+    from cubicbrdf.bench.per_fragment import from_n_shader, per_fragment_source
 
     n = gloss_noise((64, 64))
     assert n.min() >= 1 and n.max() <= 1e4 and np.mean(np.abs(np.diff(np.log(n), axis=1))) > 1  # neighbours differ
     assert np.array_equal(n, gloss_noise((64, 64)))  # seeded
-    library, declarations, prologue = _model_shader("power_k")
+    library, declarations, prologue = from_n_shader("power_k")
     assert "const float k = 4.0;" in declarations and "cubicbrdf_power_k_from_n(n, k)" in prologue
-    src = _per_fragment_source(library, declarations, prologue, "cubicbrdf_power_k(x, c)", 16)
+    src = per_fragment_source(library, declarations, prologue, "cubicbrdf_power_k(x, c)", 16)
     assert "texelFetch(u_n" in src and "i < 16" in src and "${" not in src
 
 
 @pytest.mark.slow
 def test_busy_neighbour_bench_smoke():
-    from cubicbrdf.bench_varying_n import bench_busy_neighbour
+    from cubicbrdf.bench import bench_busy_neighbour
 
     doc = bench_busy_neighbour(size=4096, reps=2, alternations=2)
     assert doc["size"] == 4096
@@ -178,7 +179,7 @@ def test_frame_inputs_are_cosines_of_a_real_frame(gl_context):
 @pytest.mark.parametrize("durations", [[5.0, 1.0, 40.0, 2.0, 3.0], [4.0, 1.0, 30.0, 2.0]], ids=["odd", "even"])
 def test_median_time_takes_the_median(monkeypatch, durations):
     # A fake clock: the k-th timed call takes durations[k] seconds, warm-up calls read no clock.
-    import cubicbrdf.bench as bench
+    import cubicbrdf.bench.timing as timing
 
     calls, reads = [], []
     now = [100.0]
@@ -192,7 +193,7 @@ def test_median_time_takes_the_median(monkeypatch, durations):
         reads.append(now[0])
         return now[0]
 
-    monkeypatch.setattr(bench, "time", SimpleNamespace(perf_counter=perf_counter))  # bench's clock only
+    monkeypatch.setattr(timing, "time", SimpleNamespace(perf_counter=perf_counter))  # the bench's clock only
     got = median_time(fn, reps=len(durations), warmup=2)
     assert len(calls) == len(durations) + 2
     assert len(reads) == 2 * len(durations)  # the warm-up calls are not timed
@@ -240,15 +241,15 @@ def test_without_gl_the_skipped_parts_are_named(monkeypatch, capsys):
 
 @pytest.mark.parametrize(("call", "error", "message"), [
     (lambda: BenchConfig(methods=("exact", "nope")), ValueError, "unknown method 'nope'"),  # was accepted
-    (lambda: __import__("cubicbrdf.bench_varying_n").bench_varying_n.gloss_noise(4, n_range=(0, 5)),
+    (lambda: __import__("cubicbrdf.bench").bench.gloss_noise(4, n_range=(0, 5)),
      ValueError, "n_range must be"),  # was numpy's OverflowError after a divide-by-zero warning
-    (lambda: __import__("cubicbrdf.bench_varying_n").bench_varying_n.gloss_noise(4, n_range=(10, 5)),
+    (lambda: __import__("cubicbrdf.bench").bench.gloss_noise(4, n_range=(10, 5)),
      ValueError, r"1 <= lo <= hi, got \(10, 5\)"),
-    (lambda: __import__("cubicbrdf.bench_varying_n").bench_varying_n.bench_busy_neighbour(size=0),
+    (lambda: __import__("cubicbrdf.bench").bench.bench_busy_neighbour(size=0),
      ValueError, "size must be >= 1"),  # ran, on zero values
-    (lambda: __import__("cubicbrdf.bench_varying_n").bench_varying_n.bench_busy_neighbour(reps=0),
+    (lambda: __import__("cubicbrdf.bench").bench.bench_busy_neighbour(reps=0),
      ValueError, "reps must be >= 1"),  # ran one round a child
-    (lambda: __import__("cubicbrdf.bench_varying_n").bench_varying_n.bench_busy_neighbour(variants=("nope",)),
+    (lambda: __import__("cubicbrdf.bench").bench.bench_busy_neighbour(variants=("nope",)),
      ValueError, "unknown variant 'nope'"),  # was KeyError after the busy process started
 ])
 def test_bench_library_refuses_bad_arguments_up_front(call, error, message):

@@ -20,8 +20,9 @@ from hypothesis import strategies as st
 from _fake_cupy import RawModule, fake_cupy
 from _support import require
 from cubicbrdf import LOBE_METHODS, lobe
-from cubicbrdf import sass
-from cubicbrdf.bench_gpu import REFERENCES, GPUBenchConfig, _light_directions, bench_gpu, gpu_unavailable_reason, kernel_source
+from cubicbrdf.bench import sass
+from cubicbrdf.bench.cuda_kernels import REFERENCES, kernel_source, light_directions
+from cubicbrdf.bench.gpu import GPUBenchConfig, bench_gpu, gpu_unavailable_reason
 from cubicbrdf.cli import main
 from cubicbrdf.glsl import shader_uniforms
 
@@ -93,7 +94,7 @@ if sys.argv[2] == "fake":
     import _fake_cupy
     ABSENT.discard("cupy")
     sys.modules["cupy"] = _fake_cupy.fake_cupy(Path(sys.argv[4]))
-    import cubicbrdf.bench_gpu as bg
+    import cubicbrdf.bench as bg
     bg.GPUBenchConfig.quick = classmethod(lambda cls: cls(size=2048, threads=256, lights=4, reps=1, warmup=0))
 from cubicbrdf.cli import main
 code = main(["bench", "--only", "gpu", "--quick", "--models", "combined", "--json", sys.argv[1]])
@@ -151,7 +152,7 @@ def test_bench_runs_end_to_end_on_the_stand_in(compiler, tiny_run):
 
 
 def test_a_failing_pass_is_recorded_and_the_others_run(compiler, tmp_path, monkeypatch):
-    from cubicbrdf import bench_gpu as bg
+    from cubicbrdf.bench import gpu as bg
 
     def broken(*args):
         raise RuntimeError("cudaErrorLaunchFailure: unspecified launch failure")
@@ -172,7 +173,7 @@ def _normals_and_x(width: int, height: int, lights: int) -> np.ndarray:
     py = ((i // width) + 0.5) / height * 1.6 - 0.8
     normals = np.stack([px, py, np.ones_like(px)], axis=-1)
     normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
-    h = _light_directions(lights).astype(np.float64) + [0.0, 0.0, 1.0]
+    h = light_directions(lights).astype(np.float64) + [0.0, 0.0, 1.0]
     h /= np.linalg.norm(h, axis=-1, keepdims=True)
     return normals @ h.T
 
@@ -243,7 +244,7 @@ def test_sass_parser_on_the_fixture():
 
 
 def test_sass_pass_on_the_fixture(monkeypatch):
-    from cubicbrdf import bench_gpu as bg
+    from cubicbrdf.bench import gpu as bg
 
     monkeypatch.setattr(sass, "find_nvrtc", lambda: "libnvrtc.so (test)")
     monkeypatch.setattr(sass, "nvrtc_cubin", lambda source, options, library: b"cubin")
@@ -307,7 +308,7 @@ def test_cli_reps_reach_the_gpu_part(monkeypatch, capsys, quick, reps, expected)
     # bench --only gpu --reps N: the GPU figures' rounds (they were left at the config's 15, --reps ignored)
     import argparse
 
-    import cubicbrdf.bench_gpu as bg
+    import cubicbrdf.bench as bg
     from cubicbrdf.cli._bench_gpu import run_gpu
 
     seen = []

@@ -1,4 +1,4 @@
-"""``cubicbrdf bench``'s GPU part on the command line: run :func:`cubicbrdf.bench_gpu.bench_gpu`, print its tables."""
+"""``cubicbrdf bench``'s GPU part on the command line: run :func:`cubicbrdf.bench.bench_gpu`, print its tables."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from typing import Any
 def run_gpu(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, Any] | None:
     """The ``gpu`` entry of the bench JSON; None (after one line on stderr) when only gpu was asked and there is
     no CUDA device. With other parts asked, a missing device is recorded (``available: false``) and said."""
-    from ..bench_gpu import GPUBenchConfig, bench_gpu
+    from ..bench import GPUBenchConfig, bench_gpu
 
     config = GPUBenchConfig.quick() if args.quick else GPUBenchConfig()
     if args.models is not None:

@@ -132,18 +132,18 @@ def _varying_n_report(doc: dict[str, Any]) -> list[str]:
 def _run_varying_n(parts: tuple[str, ...], args: argparse.Namespace, config: Any, renderer: Any,
                    doc: dict[str, Any]) -> None:
     """The exponent-per-pixel parts of ``parts`` into ``doc`` (docs/performance.md, "Gloss maps")."""
-    from .. import bench_varying_n as varying
+    from .. import bench
 
     if "per_fragment" in parts and renderer is not None:
         print("bench: gl, n per fragment ...", file=sys.stderr)
-        lights = (1, 4) if args.quick else varying.PER_FRAGMENT_LIGHTS
-        doc["gl_per_fragment_n"] = varying.bench_gl_per_fragment(renderer.ctx, config, lights)
+        lights = (1, 4) if args.quick else bench.PER_FRAGMENT_LIGHTS
+        doc["gl_per_fragment_n"] = bench.bench_gl_per_fragment(renderer.ctx, config, lights)
     if "per_element" in parts:
         print("bench: cpu, n per element ...", file=sys.stderr)
-        doc["cpu_per_element_n"] = varying.bench_cpu_per_element(config)
+        doc["cpu_per_element_n"] = bench.bench_cpu_per_element(config)
     if "busy" in parts:
         print("bench: cpu beside a busy process ...", file=sys.stderr)
-        doc["cpu_busy_neighbour"] = varying.bench_busy_neighbour(min(config.size, 1 << 22), reps=config.reps)
+        doc["cpu_busy_neighbour"] = bench.bench_busy_neighbour(min(config.size, 1 << 22), reps=config.reps)
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -250,13 +250,13 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
 
 def _run_isa(args: argparse.Namespace) -> dict[str, Any]:
     """The ``gpu_isa`` entry: every model and form (those of ``--models``) on every architecture (``--archs``)."""
-    from .. import gpu_isa
+    from ..bench import isa
     from ..lobes import variants
 
     models = [v for v in variants() if args.models is None or v.split(":")[0] in args.models]
     lights = QUICK_ISA_LIGHTS if args.quick else ISA_LIGHTS
-    print(f"bench: isa ({len(models)} models and forms, {', '.join(args.archs or gpu_isa.ARCHS)}) ...", file=sys.stderr)
-    return gpu_isa.measure(models, archs=args.archs, lights=lights)
+    print(f"bench: isa ({len(models)} models and forms, {', '.join(args.archs or isa.ARCHS)}) ...", file=sys.stderr)
+    return isa.measure(models, archs=args.archs, lights=lights)
 
 
 def _isa_report(isa: dict[str, Any]) -> list[str]:
@@ -292,7 +292,7 @@ def _isa_report(isa: dict[str, Any]) -> list[str]:
 
 def _archs(text: str) -> tuple[str, ...]:
     """``--archs gfx1100,sm_90``: architectures of the isa part."""
-    from ..gpu_isa import ARCHS
+    from ..bench.isa import ARCHS
 
     names = [name.strip() for name in text.split(",")]
     unknown = [name for name in names if name not in ARCHS]

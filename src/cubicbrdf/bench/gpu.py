@@ -1,7 +1,8 @@
 """The GPU part of ``cubicbrdf bench`` (``--only gpu``): the lobes on a CUDA device, through CuPy.
 
 Every kernel is built on the CUDA export (``export_source("all", "cuda")``,
-included verbatim at the top of one source, :func:`kernel_source`): no lobe
+included verbatim at the top of one source,
+:func:`~cubicbrdf.bench.cuda_kernels.kernel_source`): no lobe
 is written by hand here. Three measurements, each side by side in one run
 on one device:
 
@@ -22,20 +23,19 @@ on one device:
   parameters) and n per thread (read from a smooth exponent map and turned
   into coefficients once per thread by the model's ``from_n``).
 - **sass**: the static SASS instructions of one evaluation (a one-value
-  kernel minus a load-store kernel; :mod:`cubicbrdf.sass`), as FFMA, MUFU
+  kernel minus a load-store kernel; :mod:`cubicbrdf.bench.sass`), as FFMA, MUFU
   and others, beside the operation counts annotated in the GLSL sources.
 
 Timing: CUDA events around each launch, medians after warm-up. Without
 CuPy or a CUDA device, :func:`bench_gpu` returns ``{"available": False,
 "reason": ...}`` and measures nothing.
 
-Public objects: :class:`GPUBenchConfig`, :func:`bench_gpu`, :func:`kernel_source`,
-:func:`gpu_unavailable_reason`.
+Public objects: :class:`GPUBenchConfig`, :func:`bench_gpu`, :func:`gpu_unavailable_reason`,
+:data:`NVRTC_OPTIONS`.
 """
 
 from __future__ import annotations
 
-import re
 import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -43,23 +43,15 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import check_positive_int
-from .glsl import operation_counts, shader_lobe, shader_uniforms
-from .glsl.export import export_source
-from .glsl.in_shader import from_n_call, from_n_options
-from .lobes import LOBE_METHODS, get_model, lobe
+from .._checks import check_positive_int
+from ..glsl import operation_counts, shader_uniforms
+from ..lobes import LOBE_METHODS, get_model, lobe
+from .cuda_kernels import REFERENCES, kernel_id, kernel_source
 
-__all__ = ["GPUBenchConfig", "bench_gpu", "gpu_unavailable_reason", "kernel_source"]
+__all__ = ["NVRTC_OPTIONS", "GPUBenchConfig", "bench_gpu", "gpu_unavailable_reason"]
 
 NVRTC_OPTIONS = ("-std=c++17",)
 """Options of every compile; CuPy adds ``-ftz=true``, and the SASS compile passes it too."""
-REFERENCES = ("powf", "__powf")
-"""The pow yardsticks beside the models: CUDA's accurate powf and the fast-maths __powf."""
-
-
-def _kernel_id(name: str) -> str:
-    """The name in kernel identifiers: ``__powf`` -> ``fast_powf`` (no reserved double underscore)."""
-    return "fast_powf" if name == "__powf" else name
 
 
 @dataclass(frozen=True)
@@ -121,136 +113,6 @@ class GPUBenchConfig:
         """A short run (a few seconds of device time after the compile)."""
         return cls(size=2**22, threads=2**18, reps=5, warmup=1)
 
-
-# ----------------------------------------------------------------------------- kernel source
-def _ident(method: str) -> str:
-    if not re.fullmatch(r"[a-z_][a-z0-9_]*", method):
-        raise ValueError(f"model name {method!r} is not a C identifier; the GPU bench cannot name its kernels")
-    return method
-
-
-def _coefficient_params(method: str) -> tuple[str, str]:
-    """(kernel parameters ``, float c0, ...``, the struct built from them) of a model's uniform coefficients."""
-    sl = shader_lobe(method)
-    params = "".join(f", float c{i}" for i in range(len(sl.fields)))
-    values = ", ".join(f"c{i}" for i in range(len(sl.fields)))
-    return params, f"const {sl.struct} c = {{{values}}};"
-
-
-def _from_n_struct(method: str) -> str:
-    """The struct from the per-thread ``n`` through the model's from_n (free options at their defaults)."""
-    free = "".join(f"const float {name} = {value!r}f; " for name, value in from_n_options(method).items())
-    return f"{free}const {shader_lobe(method).struct} c = {from_n_call(method)};"
-
-
-def _light_directions(lights: int) -> np.ndarray:
-    """Unit vectors to ``lights`` lights above the surface (the GL bench's, seed 1)."""
-    rng = np.random.default_rng(1)
-    to_light = rng.normal(size=(lights, 3))
-    to_light[:, 2] = np.abs(to_light[:, 2]) * 2
-    return (to_light / np.linalg.norm(to_light, axis=1, keepdims=True)).astype(np.float32)
-
-
-_ALU = """
-extern "C" __global__ void cubicbrdf_alu_{name}(float* __restrict__ out, const float* __restrict__ n_map,
-                                                int width, int count{params}) {{
-    const int i = blockIdx.x * blockDim.x + threadIdx.x;
-    (void)n_map;  // read by the per-thread variants only
-    if (i >= count) return;
-    // the pixel's normal: a hemisphere over the image; the viewer along +z
-    const float px = ((i % width) + 0.5f) / width * 1.6f - 0.8f;
-    const float py = ((i / width) + 0.5f) / (count / width) * 1.6f - 0.8f;
-    const float inv_len = rsqrtf(px * px + py * py + 1.0f);
-    const float nx = px * inv_len, ny = py * inv_len, nz = inv_len;
-    {prologue}
-    float acc = 0.0f;
-    for (int l = 0; l < CUBICBRDF_BENCH_LIGHTS; ++l) {{
-        const float hx = cubicbrdf_bench_lights[3 * l];
-        const float hy = cubicbrdf_bench_lights[3 * l + 1];
-        const float hz = cubicbrdf_bench_lights[3 * l + 2] + 1.0f;  // L + V, V = (0, 0, 1)
-        const float x = (nx * hx + ny * hy + nz * hz) * rsqrtf(hx * hx + hy * hy + hz * hz);
-        acc += {term};
-    }}
-    out[i] = acc{epilogue};
-}}
-"""
-
-_STREAM = """
-extern "C" __global__ void cubicbrdf_stream_{name}(const float* __restrict__ x, float* __restrict__ y,
-                                                   long long count{params}) {{
-    {prologue}
-    const long long stride = (long long)blockDim.x * gridDim.x;
-    for (long long i = (long long)blockIdx.x * blockDim.x + threadIdx.x; i < count; i += stride)
-        y[i] = {term};
-}}
-"""
-
-_SASS = """
-extern "C" __global__ void cubicbrdf_sass_{name}(const float* __restrict__ x, float* __restrict__ y{params}) {{
-    const int i = blockIdx.x * blockDim.x + threadIdx.x;
-    {prologue}
-    y[i] = {term};
-}}
-"""
-
-
-def _kernels(methods: tuple[str, ...]) -> list[str]:
-    clamp = "cubicbrdf_clampf(x, 0.0f, 1.0f)"
-    per_thread = "const float n = n_map[i];"
-    parts = [
-        _ALU.format(name="baseline", params="", prologue="", term="x", epilogue=""),
-        _ALU.format(name="baseline_per_thread", params="", prologue=per_thread, term="x", epilogue=" + n"),
-        _STREAM.format(name="copy", params="", prologue="", term="x[i]"),
-        _SASS.format(name="copy", params="", prologue="", term="x[i]"),
-    ]
-    for ref in REFERENCES:
-        parts += [
-            _ALU.format(name=_kernel_id(ref), params=", float n", prologue="", term=f"{ref}({clamp}, n)",
-                        epilogue=""),
-            _ALU.format(name=f"{_kernel_id(ref)}_per_thread", params="", prologue=per_thread,
-                        term=f"{ref}({clamp}, n)", epilogue=" + n"),
-            _STREAM.format(name=_kernel_id(ref), params=", float n", prologue="", term=f"{ref}(x[i], n)"),
-            _SASS.format(name=_kernel_id(ref), params=", float n", prologue="", term=f"{ref}(x[i], n)"),
-        ]
-    for method in methods:
-        name, function = _ident(method), shader_lobe(method).function
-        params, struct = _coefficient_params(method)
-        parts += [
-            _ALU.format(name=name, params=params, prologue=struct, term=f"{function}(x, c)", epilogue=""),
-            _ALU.format(name=f"{name}_per_thread", params="", prologue=f"{per_thread}\n    {_from_n_struct(method)}",
-                        term=f"{function}(x, c)", epilogue=" + n"),
-            _STREAM.format(name=name, params=params, prologue=struct, term=f"{function}(x[i], c)"),
-            _SASS.format(name=name, params=params, prologue=struct, term=f"{function}(x[i], c)"),
-        ]
-    return parts
-
-
-def kernel_source(methods: tuple[str, ...], lights: int = 64) -> str:
-    """The CUDA source of every GPU bench kernel: the CUDA export verbatim, the lights, the kernels.
-
-    Kernels (``extern "C"``): ``cubicbrdf_stream_<m>(x, y, count[, c0, ...])``
-    (throughput), ``cubicbrdf_alu_<m>(out, n_map, width, count[, c0, ...])``
-    and ``cubicbrdf_alu_<m>_per_thread(...)`` (the light loop),
-    ``cubicbrdf_sass_<m>(x, y[, c0, ...])`` (one evaluation), for each model
-    ``m`` and for ``copy``/``baseline``, ``powf`` and ``__powf`` (``fast_powf``). A model's
-    coefficients are its struct's fields in order (``c0, c1, ...``).
-
-    Examples
-    --------
-    >>> src = kernel_source(("combined",), lights=4)
-    >>> src.startswith(export_source("all", "cuda"))
-    True
-    >>> "cubicbrdf_alu_combined_per_thread" in src and "cubicbrdf_combined_from_n(n)" in src
-    True
-    """
-    check_positive_int(lights, "lights", minimum=1, maximum=1024)
-    directions = ", ".join(f"{float(v)!r}f" for v in _light_directions(lights).ravel())
-    return (
-        export_source("all", "cuda")
-        + f"\n#define CUBICBRDF_BENCH_LIGHTS {lights}\n"
-        + f"__constant__ float cubicbrdf_bench_lights[{3 * lights}] = {{{directions}}};  // unit vectors to the lights\n"
-        + "".join(_kernels(tuple(methods)))
-    )
 
 
 # ----------------------------------------------------------------------------- device
@@ -343,7 +205,7 @@ def _throughput(cp: Any, module: Any, config: GPUBenchConfig) -> dict[str, Any]:
     n = np.float32(config.n)
 
     def stream(name: str, *extra: Any) -> Callable[[], None]:
-        kernel = module.get_function(f"cubicbrdf_stream_{_kernel_id(name)}")
+        kernel = module.get_function(f"cubicbrdf_stream_{kernel_id(name)}")
         return lambda: kernel(grid, block, (x, y, count, *extra))
 
     launches = {"copy": stream("copy"), "powf": stream("powf", n), "__powf": stream("__powf", n),
@@ -386,14 +248,14 @@ def _alu(cp: Any, module: Any, config: GPUBenchConfig) -> dict[str, Any]:
     n = np.float32(config.n)
 
     def alu(name: str, *extra: Any) -> Callable[[], None]:
-        kernel = module.get_function(f"cubicbrdf_alu_{_kernel_id(name)}")
+        kernel = module.get_function(f"cubicbrdf_alu_{kernel_id(name)}")
         return lambda: kernel(grid, block, (out_buf, n_map, np.int32(width), np.int32(count), *extra))
 
     evaluations = count * config.lights
     result: dict[str, Any] = {"evaluations": evaluations, "width": width, "height": height}
     variants = {"uniform": ("baseline", lambda m: alu(m, *_f32(shader_uniforms(m, config.n))), lambda r: alu(r, n)),
                 "per_thread": ("baseline_per_thread", lambda m: alu(f"{m}_per_thread"),
-                               lambda r: alu(f"{_kernel_id(r)}_per_thread"))}
+                               lambda r: alu(f"{kernel_id(r)}_per_thread"))}
     for variant, (baseline, model_launch, ref_launch) in variants.items():
         prefix = "" if variant == "uniform" else "per_thread_"
         baselines = []
@@ -438,7 +300,7 @@ def _sass(cp: Any, source: str, config: GPUBenchConfig) -> dict[str, Any]:
                 "functions": sorted(functions)}
     out: dict[str, Any] = {"available": True, "arch": arch, "nvrtc": library, "baseline_opcodes": baseline}
     for name in (*REFERENCES, *config.methods):
-        opcodes = sass.per_evaluation(functions[f"cubicbrdf_sass_{_kernel_id(name)}"], baseline)
+        opcodes = sass.per_evaluation(functions[f"cubicbrdf_sass_{kernel_id(name)}"], baseline)
         row: dict[str, Any] = {"mix": sass.instruction_mix(opcodes), "opcodes": opcodes}
         if name not in REFERENCES:
             row["operation_counts"] = operation_counts(name)

@@ -150,7 +150,7 @@ def compile_ptx(source: str, arch: str, library: Path | None) -> str:
     clang = shutil.which(CLANG)
     if clang is None:
         raise GPUISAUnavailableError(f"{CLANG} is not on PATH: install Debian's clang-19")
-    prelude = resources.files("cubicbrdf.gpu_isa").joinpath("cuda_prelude.h").read_text()
+    prelude = resources.files("cubicbrdf.bench.isa").joinpath("cuda_prelude.h").read_text()
     with tempfile.TemporaryDirectory() as tmp:
         (Path(tmp) / "prelude.h").write_text(prelude)
         src = Path(tmp) / "kernels.cu"

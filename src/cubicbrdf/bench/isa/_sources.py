@@ -1,4 +1,4 @@
-"""The shaders and kernels whose compiled code :mod:`cubicbrdf.gpu_isa` reads: the benches' own.
+"""The shaders and kernels whose compiled code :mod:`cubicbrdf.bench.isa` reads: the benches' own.
 
 GLSL: the fragment shaders of ``cubicbrdf bench --only gl`` (the uniform
 struct loaded once per fragment, ``cubicbrdf_load_*``) and of ``--only
@@ -22,12 +22,12 @@ BASELINE = "baseline"
 
 def _pieces(model: str | None, variant: str) -> tuple[str, str, str, str]:
     """(library, declarations, prologue, call) of the GL benches for ``model`` (None: the baseline)."""
-    from ..bench_varying_n import _model_shader, _uniform_shader
-    from ..glsl import shader_lobe
+    from ...glsl import shader_lobe
+    from ..per_fragment import from_n_shader, uniform_shader
 
     if model is None:
         return "", "", "", "x"
-    pieces = _uniform_shader(model) if variant == "uniform" else _model_shader(model)
+    pieces = uniform_shader(model) if variant == "uniform" else from_n_shader(model)
     return (*pieces, f"{shader_lobe(model).function}(x, c)")
 
 
@@ -43,10 +43,10 @@ def fragment_source(model: str | None, variant: str, lights: int, marked: bool =
     >>> "cubicbrdf_exact(x, c)" in src and "u_to_light[4]" in src
     True
     """
-    from ..bench import _gl_source
-    from ..bench_varying_n import _per_fragment_source
+    from ..gl import light_loop_source
+    from ..per_fragment import per_fragment_source
 
-    make = _gl_source if variant == "uniform" else _per_fragment_source
+    make = light_loop_source if variant == "uniform" else per_fragment_source
     source = make(*_pieces(model, variant), lights)
     return unrolled(source) if marked else source
 
@@ -84,7 +84,7 @@ def compute_source(model: str | None, variant: str, lights: int) -> str:
     >>> "local_size_x" in compute_source("poly8", "per_fragment", 2)
     True
     """
-    template = resources.files("cubicbrdf.gpu_isa").joinpath("compute.comp.tmpl").read_text()
+    template = resources.files("cubicbrdf.bench.isa").joinpath("compute.comp.tmpl").read_text()
     library, declarations, prologue, call = _pieces(model, variant)
     fetch = "n_of(pixel)" if variant == "per_fragment" else "0.0"
     return Template(template).substitute(library=library, declarations=declarations, prologue=prologue,
@@ -105,7 +105,7 @@ def has_from_n(model: str) -> bool:
     >>> has_from_n("poly8")
     True
     """
-    from ..glsl.in_shader import from_n_call
+    from ...glsl.in_shader import from_n_call
 
     try:
         from_n_call(model)
@@ -115,7 +115,7 @@ def has_from_n(model: str) -> bool:
 
 
 def _cuda_export() -> str:
-    from ..glsl.export import export_source
+    from ...glsl.export import export_source
 
     return export_source("all", "cuda")
 
@@ -128,7 +128,7 @@ def cuda_has_from_n(model: str) -> bool:
     >>> cuda_has_from_n("combined"), cuda_has_from_n("combined:monomial")
     (True, False)
     """
-    from ..glsl.in_shader import from_n_call
+    from ...glsl.in_shader import from_n_call
 
     if not has_from_n(model):
         return False
@@ -137,7 +137,7 @@ def cuda_has_from_n(model: str) -> bool:
 
 
 def cuda_source(models: tuple[str, ...], lights: int) -> str:
-    """The GPU bench's light-loop kernels (:func:`cubicbrdf.bench_gpu.kernel_source`'s) for ``models`` and forms.
+    """The GPU bench's light-loop kernels (:func:`cubicbrdf.bench.cuda_kernels.kernel_source`'s) for ``models`` and forms.
 
     The CUDA export verbatim, the lights as a ``__constant__`` array, then
     ``cubicbrdf_alu_<m>`` (coefficients as kernel parameters: loaded once)
@@ -153,22 +153,22 @@ def cuda_source(models: tuple[str, ...], lights: int) -> str:
     >>> "cubicbrdf_alu_combined_monomial_per_thread" in src  # no from_n of the monomial form in the export
     False
     """
-    from ..bench_gpu import _ALU, _coefficient_params, _from_n_struct, _light_directions
-    from ..glsl import shader_lobe
+    from ...glsl import shader_lobe
+    from ..cuda_kernels import ALU_KERNEL, coefficient_params, from_n_struct, light_directions
 
     per_thread = "const float n = n_map[i];"
     name = lambda model, variant: kernel_name(model, variant).removeprefix("cubicbrdf_alu_")
-    parts = [_ALU.format(name=name(None, "uniform"), params="", prologue="", term="x", epilogue=""),
-             _ALU.format(name=name(None, "per_fragment"), params="", prologue=per_thread, term="x", epilogue=" + n")]
+    parts = [ALU_KERNEL.format(name=name(None, "uniform"), params="", prologue="", term="x", epilogue=""),
+             ALU_KERNEL.format(name=name(None, "per_fragment"), params="", prologue=per_thread, term="x", epilogue=" + n")]
     for model in models:
         function = shader_lobe(model).function
-        params, struct = _coefficient_params(model)
-        parts.append(_ALU.format(name=name(model, "uniform"), params=params, prologue=struct,
+        params, struct = coefficient_params(model)
+        parts.append(ALU_KERNEL.format(name=name(model, "uniform"), params=params, prologue=struct,
                                  term=f"{function}(x, c)", epilogue=""))
         if cuda_has_from_n(model):
-            parts.append(_ALU.format(name=name(model, "per_fragment"), params="",
-                                     prologue=f"{per_thread}\n    {_from_n_struct(model)}",
+            parts.append(ALU_KERNEL.format(name=name(model, "per_fragment"), params="",
+                                     prologue=f"{per_thread}\n    {from_n_struct(model)}",
                                      term=f"{function}(x, c)", epilogue=" + n"))
-    directions = ", ".join(f"{float(v)!r}f" for v in _light_directions(lights).ravel())
+    directions = ", ".join(f"{float(v)!r}f" for v in light_directions(lights).ravel())
     return (_cuda_export() + f"\n#define CUBICBRDF_BENCH_LIGHTS {lights}\n"
             + f"__constant__ float cubicbrdf_bench_lights[{3 * lights}] = {{{directions}}};\n" + "".join(parts))

@@ -1,4 +1,4 @@
-"""cubicbrdf.gpu_isa: the lobes through Mesa RADV/ACO (AMD, null device) and clang's NVPTX (NVIDIA PTX).
+"""cubicbrdf.bench.isa: the lobes through Mesa RADV/ACO (AMD, null device) and clang's NVPTX (NVIDIA PTX).
 
 Instruction mixes only, never timings: ACO's estimates are reported, not asserted.
 """
@@ -10,8 +10,8 @@ import json
 import pytest
 from _support import require
 
-from cubicbrdf import gpu_isa
-from cubicbrdf.gpu_isa import _amd, _nvidia
+from cubicbrdf.bench import isa
+from cubicbrdf.bench.isa import _amd, _nvidia
 
 LIGHTS = (1, 4)  # small loops keep the compiles short; a light's instructions are the difference
 
@@ -23,7 +23,7 @@ def cache(tmp_path_factory):
     try:
         _amd.radv_icd()
         _amd.helper_path(directory)
-    except gpu_isa.GPUISAUnavailableError as exc:
+    except isa.GPUISAUnavailableError as exc:
         require("Mesa RADV and the Vulkan loader", str(exc))
     return directory
 
@@ -31,7 +31,7 @@ def cache(tmp_path_factory):
 @pytest.fixture(scope="session")
 def amd(cache):
     """pow and poly8 on every AMD architecture, both variants, fragment and compute, at 1 and 4 lights."""
-    return gpu_isa.measure(["poly8"], archs=gpu_isa.AMD_ARCHS, lights=LIGHTS, cache_dir=cache)
+    return isa.measure(["poly8"], archs=isa.AMD_ARCHS, lights=LIGHTS, cache_dir=cache)
 
 
 def _per_light(table, model, variant, kind):
@@ -40,11 +40,11 @@ def _per_light(table, model, variant, kind):
     return (lights["4"]["marginal"]["counts"][kind] - lights["1"]["marginal"]["counts"][kind]) / 3
 
 
-@pytest.mark.parametrize("arch", gpu_isa.AMD_ARCHS)
+@pytest.mark.parametrize("arch", isa.AMD_ARCHS)
 def test_pow_is_two_transcendentals_a_light_and_poly8_none(amd, arch):
     table = amd[arch]
     assert table["target"]["device"] == f"Null hardware (RADV {_amd.FAMILIES[arch].upper()})"
-    for variant in gpu_isa.VARIANTS:
+    for variant in isa.VARIANTS:
         for stage in (None, "compute"):
             def entry(model, count, v=variant, s=stage):
                 e = table[model][v]["lights"][str(count)]
@@ -65,7 +65,7 @@ def test_pow_is_two_transcendentals_a_light_and_poly8_none(amd, arch):
 
 
 def test_counts_are_stable_across_runs(amd, cache):
-    again = gpu_isa.measure(["poly8"], archs=("gfx1100",), lights=LIGHTS, variants=("uniform",), stages=("fragment",),
+    again = isa.measure(["poly8"], archs=("gfx1100",), lights=LIGHTS, variants=("uniform",), stages=("fragment",),
                             cache_dir=cache)["gfx1100"]
     for model in ("exact", "poly8", "baseline"):
         for count in LIGHTS:
@@ -78,11 +78,11 @@ def test_counts_are_stable_across_runs(amd, cache):
 def test_nvidia_ptx_pow_is_two_mufu_a_light_and_poly8_none():
     if _nvidia.shutil.which(_nvidia.CLANG) is None:
         require(_nvidia.CLANG, "not on PATH (scripts/bootstrap installs clang-19)")
-    isa = gpu_isa.measure(["poly8"], archs=gpu_isa.NVIDIA_ARCHS, lights=LIGHTS)
-    for arch in gpu_isa.NVIDIA_ARCHS:
-        table = isa[arch]
+    result = isa.measure(["poly8"], archs=isa.NVIDIA_ARCHS, lights=LIGHTS)
+    for arch in isa.NVIDIA_ARCHS:
+        table = result[arch]
         assert "not SASS" in table["target"]["isa"]
-        for variant in gpu_isa.VARIANTS:
+        for variant in isa.VARIANTS:
             assert _per_light(table, "exact", variant, "mufu") == 2  # lg2.approx + ex2.approx
             assert _per_light(table, "exact", variant, "division") == 0
             assert _per_light(table, "poly8", variant, "mufu") == 0
@@ -93,40 +93,40 @@ def test_nvidia_ptx_pow_is_two_mufu_a_light_and_poly8_none():
 
 
 def test_a_shader_that_does_not_compile_names_the_model_and_the_architecture(monkeypatch, cache):
-    real = gpu_isa.fragment_source
+    real = isa.fragment_source
 
     def broken(model, variant, lights):
         source = real(model, variant, lights)
         return source.replace("acc += ", "acc += )") if model == "poly8" else source
 
-    monkeypatch.setattr(gpu_isa, "fragment_source", broken)
-    with pytest.raises(gpu_isa.ISACompileError, match=r"model 'poly8' .* does not compile for gfx1100: glslangValidator"):
-        gpu_isa.measure(["poly8"], archs=("gfx1100",), lights=(1,), variants=("uniform",), stages=("fragment",),
+    monkeypatch.setattr(isa, "fragment_source", broken)
+    with pytest.raises(isa.ISACompileError, match=r"model 'poly8' .* does not compile for gfx1100: glslangValidator"):
+        isa.measure(["poly8"], archs=("gfx1100",), lights=(1,), variants=("uniform",), stages=("fragment",),
                         cache_dir=cache)
-    monkeypatch.setattr(gpu_isa, "cuda_source", lambda models, lights: "this is not CUDA;")
-    with pytest.raises(gpu_isa.ISACompileError, match=r"model 'exact' \(1 lights\) does not compile for sm_89: clang"):
-        gpu_isa.measure(["exact"], archs=("sm_89",), lights=(1,))
+    monkeypatch.setattr(isa, "cuda_source", lambda models, lights: "this is not CUDA;")
+    with pytest.raises(isa.ISACompileError, match=r"model 'exact' \(1 lights\) does not compile for sm_89: clang"):
+        isa.measure(["exact"], archs=("sm_89",), lights=(1,))
 
 
 def test_a_missing_driver_names_what_to_install(monkeypatch, tmp_path):
     monkeypatch.setattr(_amd, "ICD_DIRS", (str(tmp_path),))
-    with pytest.raises(gpu_isa.GPUISAUnavailableError, match="install Debian's mesa-vulkan-drivers"):
-        gpu_isa.measure(["poly8"], archs=("gfx900",), lights=(1,), cache_dir=tmp_path)
+    with pytest.raises(isa.GPUISAUnavailableError, match="install Debian's mesa-vulkan-drivers"):
+        isa.measure(["poly8"], archs=("gfx900",), lights=(1,), cache_dir=tmp_path)
 
 
 def test_bad_arguments_are_named():
     with pytest.raises(ValueError, match="archs must be among gfx900, .* got 'gfx1200'"):
-        gpu_isa.measure(archs=["gfx1200"])
+        isa.measure(archs=["gfx1200"])
     with pytest.raises(ValueError, match=r"lights must be light counts in \[1, 256\], got \(0,\)"):
-        gpu_isa.measure(lights=(0,))
+        isa.measure(lights=(0,))
     with pytest.raises(ValueError, match="variants must be among uniform, per_fragment, got 'both'"):
-        gpu_isa.measure(variants=("both",))
+        isa.measure(variants=("both",))
     with pytest.raises(ValueError, match="unknown"):
-        gpu_isa.measure(["nosuchlobe"])
+        isa.measure(["nosuchlobe"])
 
 
 def test_spirv_descriptors_are_read_from_the_module(cache, tmp_path):
-    source = gpu_isa.compute_source("poly8", "per_fragment", 2)
+    source = isa.compute_source("poly8", "per_fragment", 2)
     spv = _amd.spirv(source, "comp", tmp_path, "probe")
     kinds = sorted(item.split(":")[1] for item in _amd.descriptor_bindings(spv).split(","))
     assert kinds == ["sampler", "ssbo", "ubo"]  # u_n, the output buffer, the loose uniforms' block
@@ -139,7 +139,7 @@ def test_a_compiler_that_dies_is_an_error_naming_the_model_and_the_architecture(
                     'echo "aco: assertion failed" >&2\nexit 134\n')
     fake.chmod(0o755)
     monkeypatch.setattr(_amd, "helper_path", lambda cache_dir: fake)
-    with pytest.raises(gpu_isa.ISACompileError,
+    with pytest.raises(isa.ISACompileError,
                        match=r"model 'baseline' \(uniform n, 1 lights, fragment shader\) does not compile for gfx1030: "
                              r"the compiler died \(exit 134\): .*aco: assertion failed"):
-        gpu_isa.measure(["poly8"], archs=("gfx1030",), lights=(1,), variants=("uniform",), stages=("fragment",))
+        isa.measure(["poly8"], archs=("gfx1030",), lights=(1,), variants=("uniform",), stages=("fragment",))

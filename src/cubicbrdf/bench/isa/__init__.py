@@ -85,8 +85,8 @@ def default_cache_dir() -> Path:
 
 def _check(models: Sequence[str] | None, archs: Sequence[str] | None, lights: Sequence[int],
            variants: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...], tuple[int, ...], tuple[str, ...]]:
-    from ..glsl import shader_lobe
-    from ..lobes import variants as registry_variants
+    from ...glsl import shader_lobe
+    from ...lobes import variants as registry_variants
 
     keys = tuple(registry_variants()) if models is None else tuple(models)
     keys = tuple(dict.fromkeys(["exact", *keys]))  # pow, the yardstick of every ratio

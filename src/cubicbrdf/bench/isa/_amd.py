@@ -98,7 +98,7 @@ def radv_icd() -> Path:
 
 def helper_path(cache_dir: Path) -> Path:
     """The compiled Vulkan helper in ``cache_dir`` (built with ``cc -lvulkan`` when absent), keyed by its source."""
-    source = resources.files("cubicbrdf.gpu_isa").joinpath("pipeline_stats.c").read_bytes()
+    source = resources.files("cubicbrdf.bench.isa").joinpath("pipeline_stats.c").read_bytes()
     target = Path(cache_dir) / f"pipeline_stats-{hashlib.sha256(source).hexdigest()[:16]}"
     if target.exists():
         return target
