@@ -19,6 +19,7 @@ from .._checks import check_positive_int
 from ..glsl import shader_lobe
 from ..glsl.export import export_source
 from ..glsl.in_shader import from_n_call, from_n_options
+from . import gl
 
 __all__ = ["ALU_KERNEL", "REFERENCES", "coefficient_params", "from_n_struct", "kernel_id", "kernel_source",
            "light_directions"]
@@ -53,11 +54,8 @@ def from_n_struct(method: str) -> str:
 
 
 def light_directions(lights: int) -> np.ndarray:
-    """Unit vectors to ``lights`` lights above the surface (the GL bench's, seed 1)."""
-    rng = np.random.default_rng(1)
-    to_light = rng.normal(size=(lights, 3))
-    to_light[:, 2] = np.abs(to_light[:, 2]) * 2
-    return (to_light / np.linalg.norm(to_light, axis=1, keepdims=True)).astype(np.float32)
+    """Unit vectors to ``lights`` lights above the surface, float32: the GL bench's (:func:`.gl.light_directions`)."""
+    return gl.light_directions(lights).astype(np.float32)
 
 
 ALU_KERNEL = """

@@ -12,7 +12,7 @@ over interleaved rounds (:func:`cubicbrdf.bench.timing.paired_times`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from importlib import resources
 from string import Template
 from typing import Any
@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from .config import BenchConfig
+from .gl import LightLoopDraws, light_directions, marginal_ms
 from .gloss import N_RANGE, gloss_noise
 from .timing import paired_times
 
@@ -90,7 +91,6 @@ def bench_gl_per_fragment(ctx: Any, config: BenchConfig,
         a ratio is ``None`` where pow's marginal cost is not positive (too small a frame to
         measure); ``uniform_n_ratio_to_pow`` is to pow's uniform-n marginal cost.
     """
-    from ..glsl import shader_lobe
     from ..render.resources import GLResources
 
     width, height = config.gl_size
@@ -99,61 +99,46 @@ def bench_gl_per_fragment(ctx: Any, config: BenchConfig,
     try:
         n_tex = gl.texture((width, height), 1, gloss_noise((height, width)).tobytes(), dtype="f4")
         n_tex.filter = (ctx.NEAREST, ctx.NEAREST)
-        colour = gl.texture((width, height), 4, dtype="f4")
-        fbo = gl.framebuffer([colour])
-        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE | ctx.BLEND)
-
-        def drawer(source: str, to_light: np.ndarray, uniforms: dict[str, Any] | None = None) -> Callable[[], None]:
-            prog = gl.fullscreen_program(source)
-            vao = gl.vertex_array(prog, [])
-            prog["u_to_light"].write(to_light.astype("f4").tobytes())
-            prog["u_size"].value = (float(width), float(height))
-            if "u_n" in prog:
-                prog["u_n"].value = 0
-            for name, value in (uniforms or {}).items():
-                if name in prog:
-                    prog[name].value = value
-
-            def draw() -> None:
-                fbo.use()
-                n_tex.use(0)
-                vao.render(vertices=3)
-                ctx.finish()
-
-            return draw
-
+        draws = LightLoopDraws(ctx, gl, config.gl_size, textures={"u_n": n_tex})
         out: dict[str, Any] = {"baseline_ms": {}, "size": [width, height], "n_range": list(N_RANGE),
                                "uniform_n": float(config.n)}
         for method in config.methods:
             out[method] = {"lights": {}}
         for count in lights:
-            to_light = rng.normal(size=(count, 3))
-            to_light[:, 2] = np.abs(to_light[:, 2]) * 2
-            to_light /= np.linalg.norm(to_light, axis=1, keepdims=True)
-            draws = {"baseline": drawer(per_fragment_source("", "", "", "x", count), to_light)}
-            for method in config.methods:
-                library, declarations, prologue = from_n_shader(method)
-                call = f"{shader_lobe(method).function}(x, c)"
-                draws[method] = drawer(per_fragment_source(library, declarations, prologue, call, count), to_light)
-                draws[f"{method}:uniform_n"] = drawer(per_fragment_source(*uniform_shader(method), call, count),
-                                                      to_light, _uniform_values(method, config.n))
-            # few lights make short draws whose paired differences are mostly noise: more rounds there
-            times = paired_times(draws, config.reps * max(1, 16 // count))
+            times = _light_count_times(draws, config, count, light_directions(count, rng))
             out["baseline_ms"][str(count)] = float(np.median(times["baseline"])) * 1e3
-            marginal = {key: float(np.median(t - times["baseline"])) * 1e3 for key, t in times.items()
-                        if key != "baseline"}
-
-            def ratio(key: str, pow_key: str) -> float | None:
-                # null where pow's own marginal is not above the noise (a run too small to measure)
-                pow_ms = marginal.get(pow_key)
-                return marginal[key] / pow_ms if pow_ms is not None and pow_ms > 0 else None
-
+            marginal = marginal_ms(times)
             for method in config.methods:
-                out[method]["lights"][str(count)] = {
-                    "marginal_ms": marginal[method], "ratio_to_pow": ratio(method, "exact"),
-                    "uniform_n_marginal_ms": marginal[f"{method}:uniform_n"],
-                    "uniform_n_ratio_to_pow": ratio(f"{method}:uniform_n", "exact:uniform_n")}
+                out[method]["lights"][str(count)] = _figures(marginal, method)
         return out
     finally:
         gl.close()
 
+
+def _light_count_times(draws: LightLoopDraws, config: BenchConfig, count: int,
+                       to_light: np.ndarray) -> dict[str, np.ndarray]:
+    """Seconds of the baseline and of each model's shaders (n per fragment; ``:uniform_n``) at ``count`` lights."""
+    from ..glsl import shader_lobe
+
+    shaders = {"baseline": draws.drawer(per_fragment_source("", "", "", "x", count), to_light)}
+    for method in config.methods:
+        library, declarations, prologue = from_n_shader(method)
+        call = f"{shader_lobe(method).function}(x, c)"
+        shaders[method] = draws.drawer(per_fragment_source(library, declarations, prologue, call, count), to_light)
+        shaders[f"{method}:uniform_n"] = draws.drawer(per_fragment_source(*uniform_shader(method), call, count),
+                                                      to_light, _uniform_values(method, config.n))
+    # few lights make short draws whose paired differences are mostly noise: more rounds there
+    return paired_times(shaders, config.reps * max(1, 16 // count))
+
+
+def _ratio(marginal: dict[str, float], key: str, pow_key: str) -> float | None:
+    """``marginal[key]`` over pow's; None where pow's own marginal is not above the noise (a run too small to measure)."""
+    pow_ms = marginal.get(pow_key)
+    return marginal[key] / pow_ms if pow_ms is not None and pow_ms > 0 else None
+
+
+def _figures(marginal: dict[str, float], method: str) -> dict[str, float | None]:
+    """``method``'s figures at one light count: its marginal ms and ratio to pow, n per fragment and uniform n."""
+    return {"marginal_ms": marginal[method], "ratio_to_pow": _ratio(marginal, method, "exact"),
+            "uniform_n_marginal_ms": marginal[f"{method}:uniform_n"],
+            "uniform_n_ratio_to_pow": _ratio(marginal, f"{method}:uniform_n", "exact:uniform_n")}
