@@ -11,6 +11,7 @@ repeated runs after warm-up; the exponent is a runtime value.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -40,11 +41,12 @@ def bench_cpu(x: np.ndarray, config: BenchConfig) -> dict[str, Any]:
         "copy": size / median_time(lambda: x.copy(), config.reps),
     }
     for method in config.methods:
-        row = {"numpy": size / median_time(lambda: lobe(x, n, method, backend="numpy"), config.reps)}
+        # partial binds this model now (a lambda would read the loop variable when called)
+        row = {"numpy": size / median_time(partial(lobe, x, n, method, backend="numpy"), config.reps)}
         if kernels.available() and LOBE_METHODS[method].kernel is not None:
-            row["numba"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
+            row["numba"] = size / median_time(partial(lobe, x, n, method, backend="numba"), config.reps)
             with kernels.threads(1):
-                row["numba_1thread"] = size / median_time(lambda: lobe(x, n, method, backend="numba"), config.reps)
-        row["auto"] = size / median_time(lambda: lobe(x, n, method), config.reps)
+                row["numba_1thread"] = size / median_time(partial(lobe, x, n, method, backend="numba"), config.reps)
+        row["auto"] = size / median_time(partial(lobe, x, n, method), config.reps)
         out[method] = row
     return out

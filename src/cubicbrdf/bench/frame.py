@@ -7,6 +7,7 @@ values of a rendered frame, the CPU part's second input.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -77,5 +78,5 @@ def bench_frame(renderer: Any, config: BenchConfig, reps: int | None = None) -> 
         out[method] = {}
         for lights in config.frame_lights:
             scene = frame_scene(method, lights, config.n)
-            out[method][str(lights)] = median_time(lambda: renderer.render(scene, width, height), reps, warmup=1) * 1e3
+            out[method][str(lights)] = median_time(partial(renderer.render, scene, width, height), reps, warmup=1) * 1e3
     return out

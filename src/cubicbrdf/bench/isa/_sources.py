@@ -157,7 +157,10 @@ def cuda_source(models: tuple[str, ...], lights: int) -> str:
     from ..cuda_kernels import ALU_KERNEL, coefficient_params, from_n_struct, light_directions
 
     per_thread = "const float n = n_map[i];"
-    name = lambda model, variant: kernel_name(model, variant).removeprefix("cubicbrdf_alu_")
+
+    def name(model: str | None, variant: str) -> str:
+        return kernel_name(model, variant).removeprefix("cubicbrdf_alu_")
+
     parts = [ALU_KERNEL.format(name=name(None, "uniform"), params="", prologue="", term="x", epilogue=""),
              ALU_KERNEL.format(name=name(None, "per_fragment"), params="", prologue=per_thread, term="x", epilogue=" + n")]
     for model in models:
