@@ -66,7 +66,7 @@ def family(k, degree, ns):
     monotone = True
     for n in ns:
         data = _data(n)
-        objective = lambda cc: float(np.sum(_envelope(cc, k, data) ** 12) ** (1 / 12))  # noqa: E731
+        objective = lambda cc, data=data: float(np.sum(_envelope(cc, k, data) ** 12) ** (1 / 12))  # noqa: E731
         c = minimize(objective, c, method="Nelder-Mead", options={"maxiter": 8000, "xatol": 1e-12, "fatol": 1e-12}).x
         f, absolute, relative = _errors(c, k, data)
         worst_abs, worst_rel = max(worst_abs, float(absolute.max())), max(worst_rel, float(relative.max()))

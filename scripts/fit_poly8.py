@@ -137,7 +137,7 @@ def fit_closed_form(ns, per_n, targets, iterations=60):
 
     def evaluate(consts):
         out = []
-        for n, (u, sn, exact, w), sc in zip(ns, data, scale):
+        for _n, (u, sn, exact, w), sc in zip(ns, data, scale):
             coef = closed_form(consts, sn)
             f, jac = _model(coef, u, sn)
             e = (f - exact) * w * sc
@@ -249,7 +249,7 @@ def rerise_check(constants, ns):
             continue
         inside += 1
 
-        def P(t):
+        def P(t, i=i):
             return 1 + t * (a[i] + t * (b[i] + t * c[i]))
 
         if 0 < t1 < r1:

@@ -43,7 +43,7 @@ def main(out: str) -> None:
     print(f"GL: {doc['gl']['renderer']}")
     print("| function | " + " | ".join(OPERATION_KINDS) + " | max GL float32 error | max abs error vs x^n (n=25 / 256) |")
     print("|---|" + "---|" * (len(OPERATION_KINDS) + 2))
-    for key, row in rows.items():
+    for row in rows.values():
         ops = " | ".join(str(row["ops"][k]) for k in OPERATION_KINDS)
         dev = max(row["device_float32_error"].values())
         print(f"| `{row['function']}` | {ops} | {dev:.2g} | {row['approximation_error'][25]:.3g} / {row['approximation_error'][256]:.3g} |")

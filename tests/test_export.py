@@ -446,7 +446,7 @@ def test_c_header_compiles_and_agrees(tool, tmp_path):
 
 # ------------------------------------------------------------ operation counts and CLI
 def test_operation_counts_are_annotated_for_every_function():
-    for key, sl in SHADER_LOBES.items():
+    for key in SHADER_LOBES:
         method, options = _method_form(key)
         counts = operation_counts(method, **options)
         assert set(counts) == {"add", "mul", "fma", "div", "rcp", "transcendental", "compare", "select"}

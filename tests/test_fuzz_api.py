@@ -79,9 +79,10 @@ exponents = st.one_of(
     st.floats(1.0, 1e4), st.sampled_from([1.0, 2.0, 25.0, 256.0, 1e6, 1e20, 1e154, 1e300, 1.7976931348623157e308])
 )
 moderate_exponents = st.floats(1.0, 1e4)
+_SIZES = st.integers(0, 12)
 
 
-def cosines(dtype, size=st.integers(0, 12)):
+def cosines(dtype, size=_SIZES):
     info = np.finfo(dtype)
     special = st.sampled_from([0.0, -0.0, 1.0, -1.0, 2.0, float(info.tiny), 1 - float(info.eps), np.inf, -np.inf])
     elements = st.one_of(st.floats(-2, 2, width=info.bits), special)

@@ -167,7 +167,7 @@ def test_cli_exits_2_with_one_line_naming_the_file(tmp_path, case, small_limit, 
 
 def test_mesh_errors_name_the_mesh_file_directly(tmp_path, small_limit):
     """The same mesh classes through load_mesh_file itself: a MeshFileError naming the mesh file."""
-    for case, (_, _, mesh_files, error, _, names, text) in CASES.items():
+    for case, (_, _, mesh_files, error, _, _names, text) in CASES.items():
         if error is not MeshFileError:
             continue
         (name, data), = mesh_files.items()
