@@ -23,6 +23,8 @@ CHROMIUM_ARGS = [
     "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
     "--no-first-run", "--disable-quic",
+    # WebGPU (Dawn, WGSL compiled by Tint) on the SwiftShader adapter; only in a secure context (127.0.0.1)
+    "--enable-unsafe-webgpu", "--use-webgpu-adapter=swiftshader",
 ]
 
 

@@ -479,7 +479,7 @@ def test_cli_export_to_file(tmp_path, fmt, capsys):
         (["export", "--format", "c", "--shader"], "--shader is only for glsl"),
         (["export", "--format", "glsl", "--shader", "--model", "all"], "--shader needs one model"),
         (["export", "--format", "glsl", "--model", "phong"], "unknown method 'phong'"),
-        (["export", "--format", "wgsl"], "invalid choice: 'wgsl'"),
+        (["export", "--format", "msl"], "invalid choice: 'msl'"),
         (["export", "--format", "brdf-explorer", "--table"], "takes no table"),
     ],
 )

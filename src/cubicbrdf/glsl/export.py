@@ -15,11 +15,12 @@ format             output
 ``brdf-explorer``  a ``.brdf`` file for Disney's BRDF Explorer (:mod:`.brdf_explorer`)
 ``javascript``     an ES module: the lobes, their from_n and ``MODELS`` in JavaScript (:mod:`.javascript`)
 ``threejs``        an ES module patching three.js's ``MeshPhongMaterial`` (:mod:`cubicbrdf.explorer.threejs`)
+``wgsl``           WGSL (WebGPU) function library, translated from the GLSL (:mod:`.wgsl_export`)
 =================  ==========================================================
 
 With ``shader=True`` (glsl, glsl-es, hlsl) the output is a complete fragment
 shader using the library and the illumination model: an example and a test
-vehicle. The illumination model has one source, ``illumination.glsl``
+vehicle (wgsl: a module with a vertex and a fragment entry point). The illumination model has one source, ``illumination.glsl``
 (:func:`illumination_source`), shared with the renderer's scene shader; the
 HLSL example includes its translation, only ``main`` is a template per dialect.
 """
@@ -40,7 +41,7 @@ from .translate import to_dialect
 __all__ = ["EXPORT_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
            "table_source"]
 
-EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "json", "brdf-explorer", "javascript", "threejs")
+EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "json", "brdf-explorer", "javascript", "threejs", "wgsl")
 ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
 """Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
 TABLE_N_MAX = 256
@@ -242,7 +243,8 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
         One of :data:`EXPORT_FORMATS`.
     shader : bool
         A complete fragment shader instead of a library (glsl, glsl-es,
-        hlsl; one model).
+        hlsl; one model); for wgsl a vertex + fragment module
+        (:func:`cubicbrdf.glsl.wgsl_export.wgsl_shader`).
     table : bool, optional
         Include the coefficient table for n in [1, 256]; default: only for
         ``c`` and ``cuda``.
@@ -275,8 +277,8 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
     is_all = normalise_name(model, "model") == "all"
     if not is_all:
         model = get_model(model).name
-    if shader and fmt not in ("glsl", "glsl-es", "hlsl"):
-        raise ValueError(f"--shader is only for glsl, glsl-es and hlsl, not format {fmt!r}")
+    if shader and fmt not in ("glsl", "glsl-es", "hlsl", "wgsl"):
+        raise ValueError(f"--shader is only for glsl, glsl-es, hlsl and wgsl, not format {fmt!r}")
     if shader and is_all:
         raise ValueError("--shader needs one model, not 'all' (a fragment shader shades with one lobe)")
     if exponent_map is not None:
@@ -313,6 +315,15 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
         from ..explorer.threejs import threejs_module
 
         return threejs_module(model)
+    if fmt == "wgsl":
+        if table:
+            raise ValueError("format 'wgsl' has no coefficient table: coefficients come from the host "
+                             "(shader_uniforms) or from n in the shader (from_n); leave out --table (table=True)")
+        from .wgsl_export import wgsl_library, wgsl_shader
+
+        if shader:
+            return wgsl_shader(model, cosine, exponent_map)
+        return _header(fmt, _keys(model)) + wgsl_library(_keys(model)) + "\n"
     if table and not is_all and not any(SHADER_LOBES[k].struct in _TABLE_FIELDS for k in _keys(model)):
         tabulated = ", ".join(models_tagged("paper"))
         raise ValueError(f"model {model!r} has no coefficient table (tabulated: {tabulated}); "

@@ -25,6 +25,11 @@ function: ``CUBICBRDF_HD``, which the CUDA header
 and NVRTC and as nothing elsewhere, so the same text is device code, host
 code and plain C++. CUDA's device maths library has every C function above
 under the same name.
+
+WGSL (WebGPU) is not a token mapping of GLSL (``fn f(x: f32) -> f32``,
+``let``/``var``, immutable parameters, ``select`` for ``?:``): its dialect
+``"wgsl"`` parses the same text and writes each statement again
+(:mod:`cubicbrdf.glsl.wgsl`).
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ from .._checks import check_choice
 
 __all__ = ["CUDA_QUALIFIER", "DIALECTS", "c_to_cuda", "to_dialect"]
 
-DIALECTS = ("glsl", "glsl-es", "hlsl", "c", "cuda")
+DIALECTS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "wgsl")
 CUDA_QUALIFIER = "CUBICBRDF_HD"
 """The macro the CUDA dialect puts on each function (``__host__ __device__`` under CUDA, empty elsewhere)."""
 
@@ -101,12 +106,14 @@ def c_to_cuda(c_source: str) -> str:
     --------
     >>> c_to_cuda("static inline float cubicbrdf_f(float x) { return x; }")
     'static inline CUBICBRDF_HD float cubicbrdf_f(float x) { return x; }'
+    >>> to_dialect("float f(float x) { return x > 0.5 ? x : 0.0; }", "wgsl")
+    'fn f(x: f32) -> f32 { return select(0.0, x, x > 0.5); }'
     """
     return re.sub(r"^static inline ", f"static inline {CUDA_QUALIFIER} ", c_source, flags=re.M)
 
 
 def to_dialect(source: str, dialect: str) -> str:
-    """Translate lobe GLSL to ``dialect`` ("glsl", "glsl-es", "hlsl", "c" or "cuda").
+    """Translate lobe GLSL to ``dialect`` ("glsl", "glsl-es", "hlsl", "c", "cuda" or "wgsl").
 
     Examples
     --------
@@ -116,6 +123,8 @@ def to_dialect(source: str, dialect: str) -> str:
     'float y = atan2(a, b) + atan(c);'
     >>> to_dialect("float cubicbrdf_f(float x) { return x; }", "cuda")
     'static inline CUBICBRDF_HD float cubicbrdf_f(float x) { return x; }'
+    >>> to_dialect("float f(float x) { return x > 0.5 ? x : 0.0; }", "wgsl")
+    'fn f(x: f32) -> f32 { return select(0.0, x, x > 0.5); }'
     """
     dialect = check_choice(dialect, DIALECTS, what="dialect")
     if dialect in ("glsl", "glsl-es"):
@@ -124,4 +133,8 @@ def to_dialect(source: str, dialect: str) -> str:
         return _code_only(source, lambda code: _rename(_rename_two_argument_atan(code, "atan2"), _HLSL_NAMES))
     if dialect == "cuda":
         return c_to_cuda(_to_c(source))
+    if dialect == "wgsl":
+        from .wgsl import to_wgsl
+
+        return to_wgsl(source)
     return _to_c(source)
