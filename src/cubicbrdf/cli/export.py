@@ -1,4 +1,4 @@
-"""``cubicbrdf export``: the lobe models as GLSL, GLSL ES, HLSL, C, CUDA, JSON, a BRDF Explorer file, or ES modules
+"""``cubicbrdf export``: the lobe models as GLSL, GLSL ES, HLSL, C, CUDA, WGSL, JSON, a BRDF Explorer file, or ES modules
 (JavaScript, the three.js patch)."""
 
 from __future__ import annotations

@@ -3,20 +3,21 @@
 All shader-language output is generated from the package's GLSL files
 (:mod:`cubicbrdf.glsl.translate`), so the dialects cannot drift apart.
 
-=================  ==========================================================
-format             output
-=================  ==========================================================
-``glsl``           function library for ``#version 330 core`` (paste after the version line)
-``glsl-es``        the same for ``#version 300 es``, with ``precision highp float;``
-``hlsl``           Shader Model 5 function library
-``c``              C99 header: ``static inline`` functions and the coefficient table
-``cuda``           the C header as ``__host__ __device__`` functions for nvcc, NVRTC and C++ (:mod:`.cuda`)
-``json``           the coefficient table of :func:`cubicbrdf.coefficient_table`
-``brdf-explorer``  a ``.brdf`` file for Disney's BRDF Explorer (:mod:`.brdf_explorer`)
-``javascript``     an ES module: the lobes, their from_n and ``MODELS`` in JavaScript (:mod:`.javascript`)
-``threejs``        an ES module patching three.js's ``MeshPhongMaterial`` (:mod:`cubicbrdf.explorer.threejs`)
-``wgsl``           WGSL (WebGPU) function library, translated from the GLSL (:mod:`.wgsl_export`)
-=================  ==========================================================
+==================  ==========================================================
+format              output
+==================  ==========================================================
+``glsl``            function library for ``#version 330 core`` (paste after the version line)
+``glsl-es``         the same for ``#version 300 es``, with ``precision highp float;``
+``hlsl``            Shader Model 5 function library
+``c``               C99 header: ``static inline`` functions and the coefficient table
+``cuda``            the C header as ``__host__ __device__`` functions for nvcc, NVRTC and C++ (:mod:`.cuda`)
+``json``            the coefficient table of :func:`cubicbrdf.coefficient_table`
+``brdf-explorer``   a ``.brdf`` file for Disney's BRDF Explorer (:mod:`.brdf_explorer`)
+``javascript``      an ES module: the lobes, their from_n and ``MODELS`` in JavaScript (:mod:`.javascript`)
+``threejs``         an ES module patching three.js's ``MeshPhongMaterial`` (:mod:`cubicbrdf.explorer.threejs`)
+``wgsl``            WGSL (WebGPU) function library, translated from the GLSL (:mod:`.wgsl_export`)
+``threejs-webgpu``  an ES module for three.js's ``MeshPhongNodeMaterial`` (WebGPURenderer; :mod:`cubicbrdf.explorer.threejs_webgpu`)
+==================  ==========================================================
 
 With ``shader=True`` (glsl, glsl-es, hlsl) the output is a complete fragment
 shader using the library and the illumination model: an example and a test
@@ -41,7 +42,8 @@ from .translate import to_dialect
 __all__ = ["EXPORT_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
            "table_source"]
 
-EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "json", "brdf-explorer", "javascript", "threejs", "wgsl")
+EXPORT_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda", "json", "brdf-explorer", "javascript", "threejs", "wgsl",
+                  "threejs-webgpu")
 ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
 """Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
 TABLE_N_MAX = 256
@@ -305,6 +307,12 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
         if table:
             raise ValueError("a BRDF Explorer file computes its coefficients from n; it takes no table")
         return brdf_file(model)
+    if fmt == "threejs-webgpu":  # an ES module of TSL functions over the wgsl and glsl-es exports
+        if table:
+            raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")
+        from ..explorer.threejs_webgpu import threejs_webgpu_module
+
+        return threejs_webgpu_module(model)
     if fmt in ("javascript", "threejs"):  # ES modules: coefficients from n, in JavaScript or in the shader
         if table:
             raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")

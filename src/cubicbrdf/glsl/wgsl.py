@@ -116,10 +116,10 @@ def _check_name(name: str) -> str:
 
 
 class _Translator:
-    def __init__(self, source: str) -> None:
+    def __init__(self, source: str, elsewhere: tuple[str, ...] = ()) -> None:
         self.tokens = _tokens(source)
         self.i = 0
-        self.defined: set[str] = set()
+        self.defined: set[str] = set(elsewhere)
         self.structs: set[str] = set(re.findall(r"\bstruct\s+(\w+)", source))
         self.called: dict[str, None] = {}
 
@@ -413,14 +413,18 @@ class _Translator:
         return f"{token.pre}{name}({''.join(args)}{close.pre})"
 
 
-def to_wgsl(source: str) -> str:
+def to_wgsl(source: str, elsewhere: tuple[str, ...] = ()) -> str:
     """Translate GLSL of the package's subset (structs, functions of scalars, vectors and structs) to WGSL.
 
     Parameters
     ----------
     source : str
         GLSL text: structs and functions, no ``#`` lines, no globals. The
-        functions it calls must be GLSL built-ins or defined in ``source``.
+        functions it calls must be GLSL built-ins, defined in ``source`` or
+        named in ``elsewhere``.
+    elsewhere : tuple of str
+        Functions defined in another part of the same shader (a library the
+        translated text is pasted after).
 
     Returns
     -------
@@ -442,4 +446,4 @@ def to_wgsl(source: str) -> str:
         a: f32,    // the a
     }
     """
-    return _Translator(source).translate()
+    return _Translator(source, tuple(elsewhere)).translate()
