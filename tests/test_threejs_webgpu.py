@@ -126,6 +126,16 @@ window.runAll = async function (backend, exponents, mapRed) {
   out.images.map_removed = await render(patch.setShininessMap(
     patch.patchPhongNodeMaterial(phong(30), { model: 'combined', shininessMap: map }), null));
   out.images.map_none = await render(patch.patchPhongNodeMaterial(phong(30), { model: 'combined' }));
+  // two lights: the shader calls from_n once and the lobe twice
+  const twoLights = new THREE.Scene();
+  for (const position of [[0.3, 0.4, 1.0], [-1, 1, 1]]) {
+    const l = new THREE.DirectionalLight(0xffffff, 0.5);
+    l.position.set(...position);
+    twoLights.add(l);
+  }
+  const probe = new THREE.Mesh(mesh.geometry, patch.patchPhongNodeMaterial(phong(30), { model: 'combined' }));
+  twoLights.add(probe);
+  out.shader = (await renderer.debug.getShaderAsync(twoLights, camera, probe)).fragmentShader;
   const direct = THREE.PhongLightingModel.prototype.direct;
   THREE.PhongLightingModel.prototype.direct = function (data) { return direct.call(this, data); };
   out.errors.changed_direct = error(() => patch.patchPhongNodeMaterial(phong(30)));
@@ -267,6 +277,16 @@ def test_set_model_set_exponent_and_the_shininess_map(rendered, backend):
             assert np.abs(images[image] - images[same])[region].max() <= 2e-5 * max(1.0, images[same][region].max())
             assert np.abs(images[image] - images[other])[region].max() > 1e-2
     np.testing.assert_allclose(images["map_removed"], images["map_none"], rtol=0, atol=1e-6)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_coefficients_are_computed_once_per_fragment(rendered, backend):
+    shader = rendered[backend]["shader"]
+    main = shader[shader.index("main("):]
+    assert main.count("cubicbrdf_three_combined_coefficients(") == 1  # from_n once, before the lights' terms
+    assert main.count("cubicbrdf_three_combined_lobe(") == 2  # the lobe per light
+    assert "fn cubicbrdf_combined_from_n(" in shader if backend == "webgpu" else "cubicbrdf_combined_from_n(" in shader
 
 
 @pytest.mark.slow

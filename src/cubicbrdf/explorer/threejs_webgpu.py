@@ -18,9 +18,9 @@ by a model's lobe :math:`f(N \cdot H)`. The lobe is a TSL native function:
 ``wgslFn`` over the model's WGSL export (``cubicbrdf export --format wgsl``)
 on the WebGPU backend, ``glslFn`` over its GLSL ES export on the WebGL 2
 fallback; both are generated from the package's GLSL sources, nothing is
-retyped. The coefficients come from n by the model's ``from_n`` inside the
-function; every light calls it with the same n, and the compilers inline and
-share it.
+retyped. The coefficients come from n by the model's ``from_n`` once per
+fragment (one node shared by every light, which three.js evaluates into a
+variable at its first use); each light then evaluates only the lobe.
 
 Because TSL cannot patch a chunk's text, the pin is on three.js itself:
 patching throws unless ``REVISION`` is the pinned release and the source
@@ -72,16 +72,26 @@ EXPECTED_DIRECT = (
 """three.js 0.187.0's ``PhongLightingModel.prototype.direct``, whitespace collapsed: what the module reproduces."""
 
 
-def _wrappers(name: str) -> dict[str, str]:
-    """The GLSL ES and WGSL function that TSL calls: ``cubicbrdf_three_<model>(x, n[, options])``, the lobe at x
-    with the coefficients of ``from_n(n)`` (the WGSL translated from the GLSL)."""
+def _wrappers(name: str) -> dict[str, dict[str, str]]:
+    """The GLSL ES and WGSL functions that TSL calls (the WGSL translated from the GLSL):
+
+    - ``coefficients``: ``CubicbrdfX cubicbrdf_three_<model>_coefficients(n[, options])``, the model's from_n;
+    - ``lobe``: ``float cubicbrdf_three_<model>_lobe(x, c)``, the lobe at x with those coefficients;
+    - ``evaluate``: ``float cubicbrdf_three_<model>(x, n[, options])``, both in one call (:func:`lobeNode`).
+    """
     spec = registry()[name].shader()
-    options = list(from_n_options(name))
-    params = ", ".join(f"float {p}" for p in ["x", "n", *options])
-    glsl = (f"float cubicbrdf_three_{name}({params}) {{\n"
-            f"    return {spec.function}(x, {from_n_call(name)});\n}}")
-    callees = (spec.function, from_n_call(name).split("(")[0])  # defined in the model's library
-    return {"glsl": glsl, "wgsl": to_wgsl(glsl, elsewhere=callees)}
+    options = [f"float {p}" for p in from_n_options(name)]
+    call = from_n_call(name)
+    glsl = {
+        "coefficients": f"{spec.struct} cubicbrdf_three_{name}_coefficients({', '.join(['float n', *options])}) {{\n"
+                        f"    return {call};\n}}",
+        "lobe": f"float cubicbrdf_three_{name}_lobe(float x, {spec.struct} c) {{\n"
+                f"    return {spec.function}(x, c);\n}}",
+        "evaluate": f"float cubicbrdf_three_{name}({', '.join(['float x', 'float n', *options])}) {{\n"
+                    f"    return {spec.function}(x, {call});\n}}",
+    }
+    callees = (spec.function, call.split("(")[0], spec.struct)  # defined in the model's library
+    return {key: {"glsl": text, "wgsl": to_wgsl(text, elsewhere=callees)} for key, text in glsl.items()}
 
 
 def _convention_wrappers() -> dict[str, dict[str, str]]:
@@ -184,6 +194,14 @@ function languageOf(builder) {
  * @returns {Node} a float node
  */
 export function lobeNode(name, x, n, options = {}) {
+  const args = lobeArguments(name, x, n, options);
+  return Fn((_, builder) => {
+    const language = languageOf(builder);
+    return native(language, name, "evaluate", WRAPPERS[name].evaluate[language])(args);
+  })();
+}
+
+function lobeArguments(name, x, n, options) {
   checkModel(name);
   // numbers are checked as in patchPhongNodeMaterial; nodes (uniforms) pass as they are
   const numbers = Object.fromEntries(Object.entries(checkOptionsObject(name, options)).map(
@@ -193,10 +211,7 @@ export function lobeNode(name, x, n, options = {}) {
   for (const key of Object.keys(MODELS[name].options)) {
     args[key] = float(Object.hasOwn(options, key) ? options[key] : MODELS[name].options[key]);
   }
-  return Fn((_, builder) => {
-    const language = languageOf(builder);
-    return native(language, name, "lobe", WRAPPERS[name][language])(args);
-  })();
+  return args;
 }
 
 function conventionNode(model, convention, r) {
@@ -213,7 +228,16 @@ class CubicbrdfPhongLightingModel extends PhongLightingModel {
     this.state = state;
   }
 
-  direct({ lightDirection, lightColor, reflectedLight }) {
+  direct({ lightDirection, lightColor, reflectedLight }, builder) {
+    // the coefficients from n once per fragment: one node for every light, which three.js evaluates into a
+    // variable at its first use (a node used more than once is computed once)
+    const { model, optionNodes } = this.state;
+    const language = languageOf(builder);
+    if (!this.coefficients) {
+      const { x, ...args } = lobeArguments(model, null, shininess, optionNodes);
+      this.coefficients = native(language, model, "coefficients", WRAPPERS[model].coefficients[language])(args);
+    }
+    const lobe = native(language, model, "lobe", WRAPPERS[model].lobe[language]);
     const dotNL = normalView.dot(lightDirection).clamp();
     const irradiance = dotNL.mul(lightColor);
     reflectedLight.directDiffuse.addAssign(irradiance.mul(BRDF_Lambert({ diffuseColor: diffuseColor.rgb })));
@@ -224,7 +248,7 @@ class CubicbrdfPhongLightingModel extends PhongLightingModel {
     const F = F_Schlick({ f0: specularColor, f90: 1.0, dotVH });
     const G = float(0.25);
     const D = shininess.mul(float(0.5)).add(1.0).mul(float(1 / Math.PI))
-      .mul(lobeNode(this.state.model, dotNH, shininess, this.state.optionNodes));
+      .mul(lobe({ x: dotNH, c: this.coefficients }));
     reflectedLight.directSpecular.addAssign(irradiance.mul(F.mul(G).mul(D)).mul(materialSpecularStrength));
   }
 }
@@ -344,9 +368,10 @@ def threejs_webgpu_module(model: str = "all") -> str:
     r"""An ES module giving three.js's ``MeshPhongNodeMaterial`` the lobe models (WebGPU and its WebGL 2 fallback).
 
     See the module docstring for what it exports. The native functions are
-    each model's WGSL export and GLSL ES export, and a two-line wrapper
-    ``cubicbrdf_three_<model>(x, n)`` (GLSL, translated to WGSL) that calls the
-    model's function with its ``from_n``.
+    each model's WGSL export and GLSL ES export and three two-line wrappers
+    (GLSL, translated to WGSL): ``cubicbrdf_three_<model>_coefficients(n)``
+    (its ``from_n``), ``cubicbrdf_three_<model>_lobe(x, c)`` and
+    ``cubicbrdf_three_<model>(x, n)`` (both, for :js:func:`lobeNode`).
 
     Parameters
     ----------
@@ -402,7 +427,7 @@ def threejs_webgpu_module(model: str = "all") -> str:
         f"export const SHININESS_MAP_CONVENTIONS = Object.freeze({json.dumps(CONVENTION_FUNCTIONS)});\n\n"
         "// Each model's exports: cubicbrdf export --format wgsl / glsl-es --model NAME.\n"
         f"const LIBRARIES = {{\n{libraries},\n}};\n\n"
-        "// The functions TSL calls: the lobe with from_n(n), and the conventions (GLSL ES, translated to WGSL).\n"
+        "// The functions TSL calls: from_n(n), the lobe, both in one; the conventions (GLSL ES, translated to WGSL).\n"
         f"const WRAPPERS = {{\n{wrappers},\n}};\n"
         f"const CONVENTION_WRAPPERS = {{\n{conventions},\n}};\n"
         f"{_RUNTIME}"

@@ -120,6 +120,7 @@ class _Translator:
         self.tokens = _tokens(source)
         self.i = 0
         self.defined: set[str] = set(elsewhere)
+        self.elsewhere = set(elsewhere)
         self.structs: set[str] = set(re.findall(r"\bstruct\s+(\w+)", source))
         self.called: dict[str, None] = {}
 
@@ -137,7 +138,7 @@ class _Translator:
     def type_name(self, token: _Token) -> str:
         if token.text in _TYPES:
             return _TYPES[token.text]
-        if token.kind == "ident" and token.text in self.structs:
+        if token.kind == "ident" and token.text in self.structs | self.elsewhere:
             return token.text
         raise ValueError(f"type {token.text!r} has no WGSL translation (nor a struct definition here)")
 
@@ -423,8 +424,8 @@ def to_wgsl(source: str, elsewhere: tuple[str, ...] = ()) -> str:
         functions it calls must be GLSL built-ins, defined in ``source`` or
         named in ``elsewhere``.
     elsewhere : tuple of str
-        Functions defined in another part of the same shader (a library the
-        translated text is pasted after).
+        Functions and structs defined in another part of the same shader (a
+        library the translated text is pasted after).
 
     Returns
     -------
