@@ -23,8 +23,9 @@ CHROMIUM_ARGS = [
     "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
     "--no-first-run", "--disable-quic",
-    # WebGPU (Dawn, WGSL compiled by Tint) on the SwiftShader adapter; only in a secure context (127.0.0.1)
-    "--enable-unsafe-webgpu", "--use-webgpu-adapter=swiftshader",
+    # WebGPU (Dawn, WGSL compiled by Tint) on the SwiftShader adapter; only in a secure context (127.0.0.1).
+    # Vulkan on SwiftShader too: without it a WebGPU canvas loses its device at the first frame (headless)
+    "--enable-unsafe-webgpu", "--use-webgpu-adapter=swiftshader", "--use-vulkan=swiftshader", "--enable-features=Vulkan",
 ]
 
 

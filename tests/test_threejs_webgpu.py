@@ -26,7 +26,7 @@ from cubicbrdf.explorer.threejs import THREE_RELEASE
 from cubicbrdf.explorer.threejs_webgpu import EXPECTED_DIRECT, threejs_webgpu_module
 from cubicbrdf.glsl import glsl_source
 
-from _browser import browser, static_server  # noqa: F401  (pytest fixture)
+from _browser import browser, page, static_server  # noqa: F401  (pytest fixtures)
 from test_threejs import (  # the WebGL patch's scene, geometry and bounds: one prediction for both
     DIFFUSE,
     EPS_TRIG_LOBE,
@@ -334,3 +334,51 @@ def test_cli_export_threejs_webgpu(tmp_path, capsys):
     assert out.read_text() == threejs_webgpu_module("combined")
     assert main(["export", "--format", "threejs-webgpu", "--table", "-o", str(tmp_path / "bad.js")]) == 2
     assert "format 'threejs-webgpu' computes its coefficients from n; it takes no table" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------ the explorer's renderer switch
+@pytest.mark.slow
+def test_explorer_switches_its_views_to_webgpu_and_back(page, tmp_path):  # noqa: F811
+    """Where the browser offers WebGPU the explorer shows a renderer control; on WebGPU the views show the
+    same spheres and differences as on WebGL 2 (8-bit screenshots of the elements, within 2/255: the two
+    backends round and encode to sRGB each their own way), and switching back restores the WebGL 2 views."""
+    import io
+
+    from PIL import Image
+
+    from cubicbrdf.explorer.page import site_files
+
+    for rel, body in site_files().items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_bytes(body)
+
+    def shot(selector):
+        png = page.locator(selector).screenshot()
+        return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.float64) / 255.0
+
+    def settle():
+        page.evaluate("window.cubicbrdfExplorer.idle()")
+        page.wait_for_timeout(300)  # a WebGPU frame reaches the canvas on the next compositor frame
+        page.evaluate("window.cubicbrdfExplorer.idle()")
+
+    selectors = ['.view[data-model="stock"]', '.view[data-model="combined"]', '.diff[data-diff="combined"]']
+    with static_server(tmp_path) as url:
+        page.goto(url + "index.html#n=25&models=combined")
+        page.wait_for_function("window.cubicbrdfExplorer && window.cubicbrdfExplorer.ready", timeout=30_000)
+        page.wait_for_selector("#renderer", timeout=30_000)
+        settle()
+        webgl = [shot(s) for s in selectors]
+        page.select_option("#renderer", "webgpu")
+        page.wait_for_function("window.cubicbrdfExplorer.views.backend === 'webgpu'", timeout=30_000)
+        settle()
+        webgpu = [shot(s) for s in selectors]
+        page.select_option("#renderer", "webgl")
+        page.wait_for_function("window.cubicbrdfExplorer.views.backend === undefined", timeout=30_000)
+        settle()
+        back = [shot(s) for s in selectors]
+        problem = page.evaluate("document.getElementById('renderer-problem').hidden")
+    assert page.errors == [] and problem
+    for name, a, b, c in zip(selectors, webgl, webgpu, back):
+        assert a.max() > 0.5, name  # something lit is drawn
+        assert np.abs(a - b).max() <= 2 / 255, name  # measured: 1/255 at a few pixels, 0 elsewhere
+        assert np.abs(a - c).max() <= 1 / 255, name

@@ -14,6 +14,8 @@ path                               what it is
                                    by the translator (:func:`cubicbrdf.glsl.javascript.javascript_module`)
 ``generated/three-patch.js``       the three.js ``MeshPhongMaterial`` patch
                                    (:func:`cubicbrdf.explorer.threejs.threejs_module`)
+``generated/three-webgpu.js``      the models for three.js's WebGPU renderer (the views' WebGPU switch,
+                                   :func:`cubicbrdf.explorer.threejs_webgpu.threejs_webgpu_module`)
 ``vendor/...``                     three.js 0.187.0 and uPlot 1.6.32 with their licences
                                    (``explorer/vendor/README.md``), resolved by the page's import map
 ``config.json``                    the registry's default selection and figure colours, and the
@@ -50,6 +52,7 @@ GENERATED = "cubicbrdf explore"
 GENERATED_MODULES = {
     "generated/cubicbrdf.js": "cubicbrdf.glsl.javascript:javascript_module",
     "generated/three-patch.js": "cubicbrdf.explorer.threejs:threejs_module",
+    "generated/three-webgpu.js": "cubicbrdf.explorer.threejs_webgpu:threejs_webgpu_module",
 }
 """Site path of each generated module -> the function (``module:function``) that writes it."""
 

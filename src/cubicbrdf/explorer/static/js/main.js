@@ -12,6 +12,7 @@ import { modelErrors } from './errors.js';
 import { Plots } from './plots.js';
 import { N_MAX, N_MIN, canonical, defaultState, formatHash, lightAngles, lightDirection, parseHash, wrapDegrees } from './state.js';
 import { Views } from './views.js';
+import { mountRendererSwitch } from './backend.js';
 
 const $ = (id) => document.getElementById(id);
 const config = await (await fetch('config.json')).json();
@@ -239,3 +240,10 @@ window.addEventListener('hashchange', () => {
 });
 
 apply();
+
+// WebGL 2 or WebGPU, where the browser offers both (backend.js)
+mountRendererSwitch($('controls'), {
+  canvas: () => $('gl'), views: () => views, patch,
+  callbacks: { onLightDrag: (dir) => update({ light: lightAngles(dir) }) },
+  onSwitch: (next) => { views = next; api.views = next; cardsFor = null; apply(); },
+});
