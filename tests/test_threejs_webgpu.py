@@ -176,18 +176,18 @@ def rendered(browser, tmp_path_factory):  # noqa: F811
         "size": SIZE, "light": ", ".join(map(str, LIGHT)), "diffuse": list(DIFFUSE), "specular": list(SPECULAR)})
     (root / "index.html").write_text(PAGE)
     context = browser.new_context(viewport={"width": 400, "height": 300})
-    page = context.new_page()
+    pg = context.new_page()
     errors = []
-    page.on("console", lambda msg: errors.append(f"console.{msg.type}: {msg.text}")
+    pg.on("console", lambda msg: errors.append(f"console.{msg.type}: {msg.text}")
             if msg.type in ("error", "warning") else None)
-    page.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
+    pg.on("pageerror", lambda exc: errors.append(f"pageerror: {exc}"))
     out = {}
     try:
         with static_server(root) as url:
-            page.goto(url + "index.html")
-            page.wait_for_function("window.harnessReady === true", timeout=30_000)
+            pg.goto(url + "index.html")
+            pg.wait_for_function("window.harnessReady === true", timeout=30_000)
             for backend in BACKENDS:
-                result = page.evaluate("([b, e, r]) => window.runAll(b, e, r)", [backend, list(EXPONENTS), list(MAP_RED)])
+                result = pg.evaluate("([b, e, r]) => window.runAll(b, e, r)", [backend, list(EXPONENTS), list(MAP_RED)])
                 result["images"] = {k: _image(v) for k, v in result["images"].items()}
                 out[backend] = result
     finally:
