@@ -23,6 +23,8 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.analysis import Grid, _whole_lobe_domain
@@ -67,6 +69,25 @@ def test_translation_of_the_subset():
     assert to_wgsl("S g(float n) { S c; c.a = max(n, -3.4028235e38); return c; }\nstruct S { float a; };") == (
         "fn g(n: f32) -> S { var c: S; c.a = max(n, -3.4028234663852886e+38); return c; }\nstruct S { a: f32, }")
     assert to_dialect("float f(float x) { return x; }", "wgsl") == "fn f(x: f32) -> f32 { return x; }"
+
+
+@settings(max_examples=200, deadline=None)
+@example(3.4028235e38)  # float32's maximum as GLSL sources write it: above the maximum, rounds to it
+@example(3.4028235677973362e38)  # just below the rounding boundary
+@example(1.401298464324817e-45)
+@given(st.floats(min_value=-3.5e38, max_value=3.5e38, allow_nan=False, allow_infinity=False))
+def test_a_literal_denotes_the_same_float32_within_range(value):
+    # WGSL rounds a literal to f32 like GLSL does, but refuses one beyond f32's range: each literal that
+    # GLSL would round to a finite f32 becomes one WGSL accepts, with the same f32 value
+    text = repr(abs(value))
+    with np.errstate(over="ignore"):
+        finite = np.isfinite(np.float32(float(text)))
+    if not finite:
+        return  # GLSL would overflow too: nothing to keep
+    out = to_wgsl(f"float f() {{ return {text}; }}")
+    literal = re.fullmatch(r"fn f\(\) -> f32 \{ return (\S+); \}", out).group(1)
+    assert np.float32(float(literal)) == np.float32(float(text))
+    assert abs(float(literal)) <= float(np.finfo(np.float32).max)
 
 
 @pytest.mark.parametrize(
