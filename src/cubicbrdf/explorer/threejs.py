@@ -17,8 +17,8 @@ once per fragment after three.js sets ``material.specularShininess`` (so the
 exponent may vary per pixel), not once per light. three.js's normalisation, Fresnel term,
 G, lights and everything else stay as they are.
 
-The module (imports only ``ShaderChunk`` and ``REVISION`` from the bare
-specifier ``'three'``, which an import map or a bundler resolves) exports:
+The module (imports only ``MeshPhongMaterial``, ``ShaderChunk`` and ``REVISION``
+from the bare specifier ``'three'``, which an import map or a bundler resolves) exports:
 
 - ``patchPhongMaterial(material, {model, exponent, shininessMap, shininessMapConvention, options} = {})``;
 - ``setModel(material, name[, options])``, ``setExponent(material, n)``,
@@ -40,6 +40,18 @@ for data textures).
 If three.js's chunks do not contain the text the patch replaces (another
 release), patching throws an Error that names the text and the releases.
 
+A patched material's ``onBeforeCompile`` and ``customProgramCacheKey``
+belong to the patch (accessors on the material): a function the user
+assigns to either, before or after patching, is kept and chained (the
+user's hook runs first, then the patch, once; the program key is the user's
+key, or three.js's default, joined with the model's). ``shininess`` is an
+accessor too: outside the models' domain (not finite, or below 1) and with
+no shininess map the material compiles three.js's own shader, so it shades
+exactly as stock (three.js's ``pow(x, max(shininess, 1e-4))``). ``copy()``
+and so ``clone()`` of a patched material carry the patch
+(``MeshPhongMaterial.prototype.copy`` is wrapped on the first patch; an
+unpatched source copies as before).
+
 Public objects: :func:`threejs_module`, :data:`THREE_RELEASE`.
 """
 
@@ -51,8 +63,8 @@ import re
 from ..conventions import CONVENTION_FUNCTIONS
 from ..glsl.export import export_source
 from ..glsl.in_shader import from_n_call, from_n_options
-from ..glsl.javascript import models_with_from_n
-from ..lobes import RECOMMENDED_METHOD, registry
+from ..glsl.javascript import default_model, models_with_from_n
+from ..lobes import registry
 
 __all__ = ["THREE_RELEASE", "threejs_module"]
 
@@ -160,6 +172,11 @@ function stateOf(material) {
   return state;
 }
 
+// The models' exponents are n >= 1 (finite): outside, with no shininess map, the material compiles
+// three.js's own shader, so material.shininess = 0 (pow(x, 0) = 1) shades exactly as stock.
+const inDomain = (n) => Number.isFinite(n) && n >= 1;
+const shadesStock = (state) => state.uniforms.cubicbrdfShininessMap.value === null && !inDomain(state.shininess);
+
 function fragmentShader(source, state) {
   const map = state.uniforms.cubicbrdfShininessMap.value !== null;
   const options = Object.keys(MODELS[state.model].options).map((k) => `uniform float cubicbrdf_option_${k};\n`);
@@ -184,6 +201,100 @@ function vertexShader(source, state) {
   const out = replaceOnce(source, "#include <uv_vertex>", "#include <uv_vertex>\nvCubicbrdfUv = uv;",
                           "MeshPhongMaterial's vertex shader");
   return "varying vec2 vCubicbrdfUv;\n" + out;
+}
+
+function checkHook(name, fn) {
+  if (typeof fn !== "function") throw new TypeError(`material.${name} must be a function, got ${String(fn)}`);
+  return fn;
+}
+
+// three.js's own customProgramCacheKey (Material's): the topmost definition on the prototype chain
+function baseCacheKey(material) {
+  let base = null;
+  for (let p = material; p; p = Object.getPrototypeOf(p)) {
+    if (Object.hasOwn(p, "customProgramCacheKey")) base = p.customProgramCacheKey;
+  }
+  return base;
+}
+
+// The patch owns material.onBeforeCompile and material.customProgramCacheKey (accessors): what a user
+// assigns to them is kept and chained, so a hook set after patching runs too and never drops the patch.
+// Each assignment gets a wrapper of its own, so a user's hook may call the one it read before (the
+// usual chaining idiom); the patch is applied once per compile, after the user's hooks.
+// material.shininess becomes an accessor as well: crossing the models' domain recompiles once.
+function install(material, state) {
+  const applied = new WeakSet();  // the compile parameters already patched
+  const wrapCompile = (user) => function (shader, renderer) {
+    user.call(this, shader, renderer);
+    if (applied.has(shader) || shadesStock(state)) return;
+    applied.add(shader);
+    shader.fragmentShader = fragmentShader(shader.fragmentShader, state);
+    shader.vertexShader = vertexShader(shader.vertexShader, state);
+    Object.assign(shader.uniforms, state.uniforms);
+  };
+  const wrapKey = (user) => function () {
+    // the user's key, or three.js's default one (the text of the user's onBeforeCompile)
+    const mine = user === null ? state.userCompile.toString() : String(user.call(this));
+    const map = state.uniforms.cubicbrdfShininessMap.value !== null ? state.convention : "none";
+    return `${mine}|cubicbrdf:${shadesStock(state) ? "stock" : state.model}:map=${map}`;
+  };
+  const base = baseCacheKey(material);
+  const own = material.customProgramCacheKey;
+  state.userCompile = checkHook("onBeforeCompile", material.onBeforeCompile);
+  let compile = wrapCompile(state.userCompile);
+  let cacheKey = wrapKey(own === base ? null : checkHook("customProgramCacheKey", own));
+  state.shininess = material.shininess;
+  Object.defineProperty(material, "onBeforeCompile", {
+    configurable: true, enumerable: true,
+    get: () => compile,
+    set: (fn) => { state.userCompile = checkHook("onBeforeCompile", fn); compile = wrapCompile(fn); },
+  });
+  Object.defineProperty(material, "customProgramCacheKey", {
+    configurable: true, enumerable: true,
+    get: () => cacheKey,
+    set: (fn) => { cacheKey = wrapKey(fn === base ? null : checkHook("customProgramCacheKey", fn)); },
+  });
+  Object.defineProperty(material, "shininess", {
+    configurable: true, enumerable: true,
+    get: () => state.shininess,
+    set(value) {
+      const before = shadesStock(state);
+      state.shininess = value;
+      if (shadesStock(state) !== before) this.needsUpdate = true;
+    },
+  });
+}
+
+// material.copy(source) (and so clone()) carries a patched source's patch: three.js's copy leaves
+// onBeforeCompile behind, so MeshPhongMaterial.prototype.copy is wrapped once, on the first patch;
+// an unpatched source is copied exactly as before.
+let copyWrapped = false;
+function wrapCopy() {
+  if (copyWrapped) return;
+  copyWrapped = true;
+  const stockCopy = MeshPhongMaterial.prototype.copy;
+  MeshPhongMaterial.prototype.copy = function copy(source) {
+    stockCopy.call(this, source);
+    const from = STATES.get(source);
+    if (from && source !== this) {
+      apply(this, { model: from.model, convention: from.convention, options: { ...from.options },
+                    map: from.uniforms.cubicbrdfShininessMap.value });
+    }
+    return this;
+  };
+}
+
+function apply(material, { model, convention, options, map }) {
+  let state = STATES.get(material);
+  if (!state) {
+    state = { uniforms: { cubicbrdfShininessMap: { value: null } } };
+    install(material, state);
+    STATES.set(material, state);
+  }
+  Object.assign(state, { model, convention, options });
+  state.uniforms.cubicbrdfShininessMap.value = map;
+  setOptionUniforms(state);
+  material.needsUpdate = true;
 }
 
 /**
@@ -217,30 +328,9 @@ export function patchPhongMaterial(material, settings = {}) {
   checkConvention(shininessMapConvention);
   const resolved = checkOptions(model, options);
   checkChunks(shininessMap !== null);
-  const previous = STATES.get(material);
-  const state = previous || {
-    model, convention: shininessMapConvention, options: resolved,
-    uniforms: { cubicbrdfShininessMap: { value: null } },
-    userCompile: material.onBeforeCompile, userCacheKey: material.customProgramCacheKey,
-  };
-  Object.assign(state, { model, convention: shininessMapConvention, options: resolved });
-  state.uniforms.cubicbrdfShininessMap.value = shininessMap;
-  setOptionUniforms(state);
-  STATES.set(material, state);
+  wrapCopy();
+  apply(material, { model, convention: shininessMapConvention, options: resolved, map: shininessMap });
   material.shininess = exponent;
-  if (!previous) {
-    material.onBeforeCompile = function (shader, renderer) {
-      state.userCompile.call(this, shader, renderer);
-      shader.fragmentShader = fragmentShader(shader.fragmentShader, state);
-      shader.vertexShader = vertexShader(shader.vertexShader, state);
-      Object.assign(shader.uniforms, state.uniforms);
-    };
-    material.customProgramCacheKey = function () {
-      const map = state.uniforms.cubicbrdfShininessMap.value !== null ? state.convention : "none";
-      return `${state.userCacheKey.call(this)}|cubicbrdf:${state.model}:map=${map}`;
-    };
-  }
-  material.needsUpdate = true;
   return material;
 }
 
@@ -310,7 +400,7 @@ def threejs_module(model: str = "all") -> str:
     Examples
     --------
     >>> src = threejs_module("combined")
-    >>> "import { REVISION, ShaderChunk } from 'three';" in src
+    >>> "import { MeshPhongMaterial, REVISION, ShaderChunk } from 'three';" in src
     True
     >>> "export function patchPhongMaterial(material, settings = {})" in src
     True
@@ -318,7 +408,7 @@ def threejs_module(model: str = "all") -> str:
     True
     """
     names = models_with_from_n(model, "the three.js patch (coefficients computed in the shader)")
-    default = RECOMMENDED_METHOD if RECOMMENDED_METHOD in names else names[-1]
+    default = default_model(model)  # the recommended model, read in one place
     models = {name: {"name": name, "label": registry()[name].label,
                      "options": from_n_options(name)}
               for name in names}
@@ -333,7 +423,7 @@ def threejs_module(model: str = "all") -> str:
         "// Generated by cubicbrdf (cubicbrdf.explorer.threejs, `cubicbrdf export --format threejs`) from the\n"
         "// package's GLSL ES export; do not edit. three.js's D normalisation, F_Schlick and G = 0.25 stay;\n"
         "// only pow( dotNH, shininess ) in D_BlinnPhong becomes the model's lobe, coefficients from n in the shader.\n"
-        "import { REVISION, ShaderChunk } from 'three';\n\n"
+        "import { MeshPhongMaterial, REVISION, ShaderChunk } from 'three';\n\n"
         f"export const THREE_RELEASE = {json.dumps(THREE_RELEASE)};\n"
         f"const EXPECTED_POW = {json.dumps(EXPECTED_POW)};\n"
         f"const EXPECTED_SHININESS = {json.dumps(EXPECTED_SHININESS)};\n\n"
