@@ -129,6 +129,10 @@ def test_cli_writes_wgsl_and_refuses_a_table(tmp_path, capsys):
     assert main(["export", "--format", "wgsl", "--table", "-o", str(tmp_path / "t.wgsl")]) == 2
     assert "'wgsl' has no coefficient table" in capsys.readouterr().err
     assert not (tmp_path / "t.wgsl").exists()
+    # a form alone is for the GLSL-family formats; WGSL exports models (their stable and monomial forms together)
+    assert main(["export", "--format", "wgsl", "--model", "combined:monomial", "-o", str(tmp_path / "f.wgsl")]) == 2
+    assert "--format wgsl exports models by name" in capsys.readouterr().err
+    assert "fn cubicbrdf_combined_monomial(" in export_source("combined", "wgsl")
 
 
 # ------------------------------------------------------------ in chromium's WebGPU (Tint)
