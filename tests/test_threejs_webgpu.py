@@ -42,6 +42,9 @@ from test_threejs import (  # the WebGL patch's scene, geometry and bounds: one 
 BACKENDS = ("webgpu", "webgl")
 EXPONENTS = (7.0, 100.0)
 WITH_FROM_N = [name for name, m in cubicbrdf.LOBE_METHODS.items() if m.shader().from_n]
+EVERY_MODEL = {"webgpu": WITH_FROM_N, "webgl": ["schlick", "power_k4", "combined", "poly8"]}
+"""The models rendered at n = 25 on each backend: all on WebGPU; on the WebGL 2 fallback (slower to compile,
+and the same glslFn path for every model) one struct of each size, a trigonometric one and the paper's."""
 
 HARNESS = """
 import * as THREE from 'three/webgpu';
@@ -73,7 +76,7 @@ function error(f) {
   return null;
 }
 
-window.runAll = async function (backend, exponents, mapRed) {
+window.runAll = async function (backend, exponents, mapRed, everyModel) {
   const renderer = new THREE.WebGPURenderer({ antialias: false, forceWebGL: backend === 'webgl' });
   renderer.setPixelRatio(1);
   renderer.setSize(SIZE, SIZE);
@@ -101,7 +104,7 @@ window.runAll = async function (backend, exponents, mapRed) {
       out.images[`${model}_${n}`] = await render(patch.patchPhongNodeMaterial(phong(n), { model }));
     }
   }
-  for (const model of Object.keys(patch.MODELS)) {
+  for (const model of everyModel) {
     out.images[`every_${model}`] = await render(patch.patchPhongNodeMaterial(phong(25), { model }));
   }
   out.images.stock_25 = await render(phong(25));
@@ -187,7 +190,8 @@ def rendered(browser, tmp_path_factory):  # noqa: F811
             pg.goto(url + "index.html")
             pg.wait_for_function("window.harnessReady === true", timeout=30_000)
             for backend in BACKENDS:
-                result = pg.evaluate("([b, e, r]) => window.runAll(b, e, r)", [backend, list(EXPONENTS), list(MAP_RED)])
+                result = pg.evaluate("([b, e, r, m]) => window.runAll(b, e, r, m)",
+                                     [backend, list(EXPONENTS), list(MAP_RED), EVERY_MODEL[backend]])
                 result["images"] = {k: _image(v) for k, v in result["images"].items()}
                 out[backend] = result
     finally:
@@ -232,8 +236,7 @@ def test_patched_minus_stock_is_threejs_brdf_with_the_model(rendered, backend, m
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("backend", BACKENDS)
-@pytest.mark.parametrize("model", WITH_FROM_N)
+@pytest.mark.parametrize("backend, model", [(b, m) for b in BACKENDS for m in EVERY_MODEL[b]])
 def test_every_model_shades_as_predicted(rendered, backend, model):
     images = rendered[backend]
     trig = re.search(r"\b(atan|cos|sin|acos|asin)\(", glsl_source(cubicbrdf.LOBE_METHODS[model].glsl))
