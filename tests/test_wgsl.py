@@ -169,6 +169,55 @@ window.pipelineErrors = async (code, kind) => {
   const error = await device.popErrorScope();
   return { messages, error: error ? error.message : null, adapter: window.adapterInfo };
 };
+window.renderExample = async (code, frame, lobe, mapRed, k, size) => {
+  // a flat quad (z = 0, normal +z) filling the frame, drawn by the example's vs_main / fs_main
+  const device = await cubicbrdfDevice();
+  const { module, messages } = await compile(code);
+  const usage = GPUBufferUsage;
+  const buffer = (data, use) => {
+    const b = device.createBuffer({ size: Math.max(16, Math.ceil(data.byteLength / 16) * 16), usage: use | usage.COPY_DST });
+    device.queue.writeBuffer(b, 0, data);
+    return b;
+  };
+  const quad = [[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]];
+  const positions = buffer(new Float32Array(quad.flatMap(([x, y]) => [x, y, 0])), usage.VERTEX);
+  const normals = buffer(new Float32Array(quad.flatMap(() => [0, 0, 1])), usage.VERTEX);
+  const uvs = buffer(new Float32Array(quad.flatMap(([x, y]) => [(x + 1) / 2, (1 - y) / 2])), usage.VERTEX);
+  device.pushErrorScope("validation");
+  const pipeline = device.createRenderPipeline({
+    layout: "auto",
+    vertex: { module, entryPoint: "vs_main", buffers: [0, 1, 2].map((i) => ({
+      arrayStride: i === 2 ? 8 : 12,
+      attributes: [{ shaderLocation: i, offset: 0, format: i === 2 ? "float32x2" : "float32x3" }] })) },
+    fragment: { module, entryPoint: "fs_main", targets: [{ format: "rgba32float" }] },
+  });
+  const entries = [{ binding: 0, resource: { buffer: buffer(new Float32Array(frame), usage.UNIFORM) } }];
+  if (lobe !== null) {
+    entries.push({ binding: 1, resource: { buffer: buffer(new Float32Array(lobe), usage.UNIFORM) } });
+  } else {
+    const map = device.createTexture({ size: [1, 1], format: "rgba8unorm", usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST });
+    device.queue.writeTexture({ texture: map }, new Uint8Array([mapRed, 0, 0, 255]), { bytesPerRow: 4 }, [1, 1]);
+    entries.push({ binding: 1, resource: map.createView() }, { binding: 2, resource: device.createSampler({ magFilter: "linear", minFilter: "linear" }) });
+    if (k !== null) entries.push({ binding: 3, resource: { buffer: buffer(new Float32Array([k]), usage.UNIFORM) } });
+  }
+  const bind = device.createBindGroup({ layout: pipeline.getBindGroupLayout(0), entries });
+  const target = device.createTexture({ size: [size, size], format: "rgba32float", usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC });
+  const read = device.createBuffer({ size: size * size * 16, usage: usage.MAP_READ | usage.COPY_DST });
+  const encoder = device.createCommandEncoder();
+  const pass = encoder.beginRenderPass({ colorAttachments: [{ view: target.createView(), loadOp: "clear", storeOp: "store", clearValue: [0, 0, 0, 0] }] });
+  pass.setPipeline(pipeline);
+  pass.setBindGroup(0, bind);
+  [positions, normals, uvs].forEach((b, i) => pass.setVertexBuffer(i, b));
+  pass.draw(6);
+  pass.end();
+  encoder.copyTextureToBuffer({ texture: target }, { buffer: read, bytesPerRow: size * 16 }, [size, size]);
+  device.queue.submit([encoder.finish()]);
+  const error = await device.popErrorScope();
+  await read.mapAsync(GPUMapMode.READ);
+  const pixels = Array.from(new Float32Array(read.getMappedRange()));
+  read.unmap();
+  return { messages, error: error ? error.message : null, pixels };
+};
 window.evaluate = async (code, inputUrl, outputs) => {
   const device = await cubicbrdfDevice();
   const { module, messages } = await compile(code);
@@ -358,3 +407,51 @@ def test_example_shaders_compile_and_make_pipelines(gpu):
         if result["messages"] or result["error"]:
             failures[model, cosine, exponent_map] = result
     assert failures == {}
+
+
+SIZE = 48
+EYE, LIGHT_AT, LIGHT = (0.3, -0.2, 3.0), (-0.5, 0.8, 1.5), (0.9, 0.85, 0.8)
+AMBIENT, DIFFUSE, SPECULAR, K = (0.2, 0.25, 0.3), (0.2, 0.3, 0.5), (0.9, 0.8, 0.7), (0.1, 0.6, 0.4)
+
+
+def _frame() -> list[float]:
+    """The example's Frame uniform at the byte offsets its header documents (160 bytes)."""
+    view_projection = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0.5, 0, 0, 0, 0.5, 1]  # column-major: z = 0 -> depth 0.5
+    return [*view_projection, *EYE, K[0], *LIGHT_AT, K[1], *LIGHT, K[2], *AMBIENT, 0, *DIFFUSE, 0, *SPECULAR, 0]
+
+
+def _expected(model: str, n: float, **options) -> np.ndarray:
+    """numpy's shade at each pixel centre of the quad (N = +z; L and V from the pixel's point)."""
+    from cubicbrdf import shade
+
+    centre = (np.arange(SIZE) + 0.5) / SIZE * 2 - 1
+    x, y = np.meshgrid(centre, -centre)  # rows top down
+    point = np.stack([x, y, np.zeros_like(x)], axis=-1)
+    return shade([0, 0, 1], np.array(LIGHT_AT) - point, np.array(EYE) - point, n, model, k_a=K[0], k_d=K[1],
+                 k_s=K[2], ambient=AMBIENT, light=LIGHT, diffuse_color=DIFFUSE, specular_color=SPECULAR, **options)
+
+
+@pytest.mark.parametrize("model, exponent_map", [("combined", None), ("rational4", None), ("combined", "gloss"),
+                                                 ("poly8", "perceptual"), ("power_k", "gloss")])
+def test_the_example_shader_renders_numpy_s_illumination(gpu, model, exponent_map):
+    """The --shader pair on a flat quad: its Frame layout, bindings, lobe input (host coefficients or n from a
+    1x1 map) and the translated illumination model against cubicbrdf.shade at every pixel centre. Measured:
+    within 2.1e-6 (power-k 2.4e-4); the Frame's ambient and light swapped fails it."""
+    from cubicbrdf.conventions import exponent_from_roughness
+    from cubicbrdf.glsl import shader_uniforms
+
+    code = export_source(model, "wgsl", shader=True, exponent_map=exponent_map)
+    red = 128
+    if exponent_map is None:
+        n, lobe = 40.0, list(shader_uniforms(model, 40.0).values())
+    else:
+        n, lobe = float(exponent_from_roughness(np.float32(red / 255), exponent_map)), None
+    k = 4.0 if "k" in LOBE_METHODS[model].options else None
+    result = gpu.evaluate("(a) => renderExample(...a)", [code, _frame(), lobe, red, k, SIZE])
+    assert result["messages"] == [] and result["error"] is None, result
+    got = np.array(result["pixels"]).reshape(SIZE, SIZE, 4)
+    expected = _expected(model, n, **({"k": 4.0} if k else {}))
+    # float32 shading and the lobe's 1e-6; power-k adds WGSL's cos latitude (k 2^-11) times ks Cs
+    tolerance = 2e-5 + (k * WGSL_COS * K[2] * max(SPECULAR) if k else 0.0)
+    assert np.all(got[..., 3] == 1.0) and expected.max() > 0.4  # every pixel drawn, a highlight (ks Cs = 0.36)
+    assert np.abs(got[..., :3] - expected).max() <= tolerance, float(np.abs(got[..., :3] - expected).max())
