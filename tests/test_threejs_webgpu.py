@@ -129,6 +129,14 @@ window.runAll = async function (backend, exponents, mapRed, everyModel) {
   out.images.map_removed = await render(patch.setShininessMap(
     patch.patchPhongNodeMaterial(phong(30), { model: 'combined', shininessMap: map }), null));
   out.images.map_none = await render(patch.patchPhongNodeMaterial(phong(30), { model: 'combined' }));
+  // material.shininess set directly outside the domain: three.js's own pow, then the model again
+  const d = patch.patchPhongNodeMaterial(phong(30), { model: 'combined' });
+  out.images.domain_30 = await render(d);
+  d.shininess = 0;
+  out.images.domain_0 = await render(d);
+  out.images.stock_0 = await render(phong(0));
+  d.shininess = 30;
+  out.images.domain_back = await render(d);
   // two lights: the shader calls from_n once and the lobe twice
   const twoLights = new THREE.Scene();
   for (const position of [[0.3, 0.4, 1.0], [-1, 1, 1]]) {
@@ -290,6 +298,15 @@ def test_coefficients_are_computed_once_per_fragment(rendered, backend):
     assert main.count("cubicbrdf_three_combined_coefficients(") == 1  # from_n once, before the lights' terms
     assert main.count("cubicbrdf_three_combined_lobe(") == 2  # the lobe per light
     assert "fn cubicbrdf_combined_from_n(" in shader if backend == "webgpu" else "cubicbrdf_combined_from_n(" in shader
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_shininess_outside_the_domain_shades_as_stock(rendered, backend):
+    images = rendered[backend]["images"]
+    np.testing.assert_allclose(images["domain_0"], images["stock_0"], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(images["domain_back"], images["domain_30"], rtol=0, atol=1e-6)
+    assert np.abs(images["domain_0"] - images["domain_30"]).max() > 1e-2
 
 
 @pytest.mark.slow

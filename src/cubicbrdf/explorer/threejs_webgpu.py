@@ -37,6 +37,11 @@ The module imports from the bare specifiers ``'three/webgpu'`` and
   node materials of one's own;
 - ``MODELS``, ``SHININESS_MAP_CONVENTIONS``, ``DEFAULT_MODEL``, ``THREE_RELEASE``.
 
+Exponents outside the models' domain (``material.shininess`` set directly to
+a value that is not finite or below 1, with no shininess map) rebuild the
+material once with three.js's own ``PhongLightingModel``, as the WebGL patch
+falls back to three.js's shader.
+
 The shininess map is the WebGL patch's: its red channel r in [0, 1] gives n
 per pixel by one of the exponent conventions (``"gloss"`` default,
 ``"perceptual"``, ``"alpha"``), read at the first UV set; it becomes the
@@ -253,6 +258,11 @@ class CubicbrdfPhongLightingModel extends PhongLightingModel {
   }
 }
 
+// The models' exponents are n >= 1 (finite); outside, with no shininess map, the material shades with
+// three.js's own pow, exactly as the stock material (shininess = 0: a constant lobe of 1).
+const inDomain = (n) => Number.isFinite(n) && n >= 1;
+const shadesStock = (state) => state.map === null && !inDomain(state.shininess);
+
 // The patch state of each patched material (not in userData: material.clone() copies that as JSON).
 const STATES = new WeakMap();
 
@@ -322,11 +332,24 @@ export function patchPhongNodeMaterial(material, settings = {}) {
   material.shininess = exponent;
   setShininessNode(material, state);
   if (!previous) {
-    material.setupLightingModel = () => new CubicbrdfPhongLightingModel(state);
+    // outside the models' domain (n not finite or below 1, no map) three.js's own lighting model shades
+    material.setupLightingModel = () => (shadesStock(state) ? new PhongLightingModel()
+      : new CubicbrdfPhongLightingModel(state));
     material.customProgramCacheKey = function () {
       const map = state.map !== null ? state.convention : "none";
-      return `${state.userCacheKey.call(this)}|cubicbrdf:${state.model}:map=${map}`;
+      return `${state.userCacheKey.call(this)}|cubicbrdf:${shadesStock(state) ? "stock" : state.model}:map=${map}`;
     };
+    // material.shininess as an accessor: crossing the domain (set directly, by copy() or a loader) rebuilds once
+    state.shininess = material.shininess;
+    Object.defineProperty(material, "shininess", {
+      configurable: true, enumerable: true,
+      get: () => state.shininess,
+      set(value) {
+        const before = shadesStock(state);
+        state.shininess = value;
+        if (shadesStock(state) !== before) material.needsUpdate = true;
+      },
+    });
   }
   material.needsUpdate = true;
   return material;
