@@ -133,7 +133,7 @@ def site_files(bench: Mapping[str, Any] | None = None, model: str = "all") -> di
     --------
     >>> files = site_files()
     >>> sorted(p for p in files if p.startswith("generated/"))
-    ['generated/cubicbrdf.js', 'generated/three-patch.js']
+    ['generated/cubicbrdf.js', 'generated/three-patch.js', 'generated/three-webgpu.js']
     >>> b'type="importmap"' in files["index.html"], json.loads(files["config.json"])["bench"]
     (True, None)
     """
