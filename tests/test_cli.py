@@ -114,4 +114,4 @@ def test_unexpected_failures_are_one_line_exit_1(monkeypatch, capsys):
 
     monkeypatch.setattr(core, "_cmd_eval", boom)
     assert main(["eval", "--n", "5", "0.5"]) == 1
-    assert capsys.readouterr().err.strip() == "cubicbrdf: failed: RuntimeError: the GL driver went away"
+    assert capsys.readouterr().err.strip() == "cubicbrdf eval: error: RuntimeError: the GL driver went away"

@@ -404,4 +404,38 @@ def test_write_errors_name_the_option_once(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(cli_render, "_png_writer", full)
     assert main([*CPU_RENDER, "-o", str(tmp_path / "a.png")]) == 1
     err = capsys.readouterr().err
-    assert err == f"cubicbrdf: failed: -o {str(tmp_path / 'a.png')!r}: No space left on device\n"
+    assert err == f"cubicbrdf render: error: -o {str(tmp_path / 'a.png')!r}: No space left on device\n"
+
+
+# -- a signal during start-up, while the package imports ------------------------------------------------------
+
+
+def _catches(pid: int, sig: int) -> bool:
+    """Whether process ``pid`` has a handler for ``sig`` (its SigCgt mask in /proc)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    return False
+
+
+def test_the_command_line_module_imports_nothing_heavy():
+    # main() installs its signal handling first; numpy and the registry come after it
+    code = "import sys, cubicbrdf.cli; print(sorted(m for m in ('numpy', 'cubicbrdf.lobes', 'argparse') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "[]", out.stderr
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_during_start_up_is_one_line(tmp_path, sig, code, word):
+    proc = subprocess.Popen([sys.executable, "-m", "cubicbrdf", "table", "--n-max", "3"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while not _catches(proc.pid, signal.SIGTERM):  # main() has started: the heavy imports are next
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.001)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")

@@ -38,47 +38,74 @@ True
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
+import importlib
 
-from .coefficients import (
-    cubic_coefficients,
-    cubic_stable_coefficients,
-    rational4_coefficients,
-    split_gap,
-    split_point,
-    tail_coefficients,
-    tail_stable_coefficients,
-)
-from .conventions import exponent_from_roughness, roughness_from_exponent
-from .geometry import blinn_cosine, half_vector, mirror_direction, phong_cosine
-from .lobes import (
-    LOBE_METHODS,
-    RECOMMENDED_METHOD,
-    LobeModel,
-    combined_lobe,
-    models_tagged,
-    parse_model_name,
-    register_model,
-    shader_spec,
-    cubic_lobe,
-    exact_lobe,
-    lobe,
-    lobe_derivative,
-    power_k_lobe,
-    rational4_lobe,
-    schlick_lobe,
-    sg_lobe,
-    tail_lobe,
-)
-from .lobes.poly8 import poly8_lobe, poly8_support
-from .physical import brdf, normalization, sample_half_vector
-from .shading import shade
-from .tables import coefficient_table, table_row
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (20 ms): type checkers take this spelling too
 
-try:
-    __version__ = version("cubicbrdf")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+# Public names and the submodule each comes from. They are imported on first use (PEP 562), so that
+# `import cubicbrdf` (and the command line, which must handle Ctrl-C and SIGTERM from its first
+# moment) does not pay for numpy and the registry before it needs them.
+_PUBLIC = {
+    "cubic_coefficients": ".coefficients", "cubic_stable_coefficients": ".coefficients",
+    "rational4_coefficients": ".coefficients", "split_gap": ".coefficients", "split_point": ".coefficients",
+    "tail_coefficients": ".coefficients", "tail_stable_coefficients": ".coefficients",
+    "exponent_from_roughness": ".conventions", "roughness_from_exponent": ".conventions",
+    "blinn_cosine": ".geometry", "half_vector": ".geometry", "mirror_direction": ".geometry",
+    "phong_cosine": ".geometry",
+    **{name: ".lobes" for name in (
+        "LOBE_METHODS", "RECOMMENDED_METHOD", "LobeModel", "combined_lobe", "models_tagged", "parse_model_name",
+        "register_model", "shader_spec", "cubic_lobe", "exact_lobe", "lobe", "lobe_derivative", "power_k_lobe",
+        "rational4_lobe", "schlick_lobe", "sg_lobe", "tail_lobe")},
+    "poly8_lobe": ".lobes.poly8", "poly8_support": ".lobes.poly8",
+    "brdf": ".physical", "normalization": ".physical", "sample_half_vector": ".physical",
+    "shade": ".shading",
+    "coefficient_table": ".tables", "table_row": ".tables",
+}
+
+if TYPE_CHECKING:  # what type checkers and editors see: the eager imports
+    from .coefficients import (cubic_coefficients, cubic_stable_coefficients, rational4_coefficients, split_gap,
+                               split_point, tail_coefficients, tail_stable_coefficients)
+    from .conventions import exponent_from_roughness, roughness_from_exponent
+    from .geometry import blinn_cosine, half_vector, mirror_direction, phong_cosine
+    from .lobes import (LOBE_METHODS, RECOMMENDED_METHOD, LobeModel, combined_lobe, cubic_lobe, exact_lobe, lobe,
+                        lobe_derivative, models_tagged, parse_model_name, power_k_lobe, rational4_lobe,
+                        register_model, schlick_lobe, sg_lobe, shader_spec, tail_lobe)
+    from .lobes.poly8 import poly8_lobe, poly8_support
+    from .physical import brdf, normalization, sample_half_vector
+    from .shading import shade
+    from .tables import coefficient_table, table_row
+
+    __version__: str
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("cubicbrdf")
+    except PackageNotFoundError:  # running from a source tree without installation
+        return "0.0.0+unknown"
+
+
+def __getattr__(name: str) -> object:
+    if name == "__version__":
+        value = _version()
+    elif name in _PUBLIC:
+        value = getattr(importlib.import_module(_PUBLIC[name], __name__), name)
+    else:  # a submodule (cubicbrdf.render, ...): as after `import cubicbrdf.render`
+        try:
+            value = importlib.import_module(f".{name}", __name__)
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    globals()[name] = value  # once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
 
 __all__ = [
     "LOBE_METHODS",

@@ -2,20 +2,20 @@
 
 Exit codes: 0 success, 2 usage errors and invalid argument values, 1
 failures while running (I/O and the like), 130 on SIGINT (Ctrl-C), 143 on
-SIGTERM. Errors go to stderr as one line; no traceback.
+SIGTERM. Every error is one line on stderr, ``cubicbrdf COMMAND: error:
+MESSAGE`` (``cubicbrdf: error: MESSAGE`` before a command is known); no
+traceback at any point.
+
+This module imports only ``signal`` and ``sys`` at its top: :func:`main`
+takes over SIGINT and SIGTERM before anything heavy (numpy, the registry,
+the subcommands) is imported, so a signal during start-up is handled like
+any other.
 """
 
 from __future__ import annotations
 
-import argparse
-import contextlib
-import importlib
 import signal
 import sys
-from collections.abc import Iterator, Sequence
-
-from .. import __version__
-from ._common import Parser, UsageError
 
 __all__ = ["build_parser", "main"]
 
@@ -23,8 +23,13 @@ __all__ = ["build_parser", "main"]
 COMMAND_MODULES = ("core", "export", "analyze", "render", "bench", "explore")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full parser: global options and every subcommand module's commands."""
+def build_parser():
+    """The full parser (an :class:`argparse.ArgumentParser`): global options and every subcommand's commands."""
+    import importlib
+
+    from .. import __version__
+    from ._common import Parser
+
     parser = Parser(
         prog="cubicbrdf",
         description="Fast specular highlights: the cubic Blinn-Phong approximation of Romanyuk et al. (2023) and its peers.",
@@ -49,63 +54,92 @@ def _unraisable(hook_args: object) -> None:
     pass
 
 
-@contextlib.contextmanager
-def _signals() -> Iterator[None]:
-    """SIGTERM raises :class:`Terminated` and finalisers stay quiet while the CLI runs (restored after)."""
-    import threading
+def _signal_in(exc: BaseException) -> BaseException | None:
+    """The KeyboardInterrupt or :class:`Terminated` behind ``exc``, if any.
 
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old_term = signal.signal(signal.SIGTERM, _on_sigterm)
-    old_hook = sys.unraisablehook
-    sys.unraisablehook = _unraisable
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old_term)
-        sys.unraisablehook = old_hook
+    Code that calls back into Python (Mitsuba's render loop, Dr.Jit) wraps the
+    interrupt raised in the callback in its own RuntimeError.
+    """
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, (KeyboardInterrupt, Terminated)):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def main(argv=None) -> int:
     """Run the command line; return the exit code."""
+    on_main_thread = _on_main_thread()
+    old_int = None
+    if on_main_thread:  # first of all: a signal during the imports below is handled too
+        old_term = signal.signal(signal.SIGTERM, _on_sigterm)  # SIGINT: Python's own KeyboardInterrupt
+        old_hook = sys.unraisablehook
+        sys.unraisablehook = _unraisable
     try:
-        with _signals():
+        try:
             return _main(argv)
-    except KeyboardInterrupt:
-        print("cubicbrdf: interrupted", file=sys.stderr)
-        return 130
-    except Terminated:
-        print("cubicbrdf: terminated", file=sys.stderr)
-        return 143
+        except BaseException as exc:
+            stop = _signal_in(exc)
+            if stop is None:
+                raise
+            raise stop from None
+    except (KeyboardInterrupt, Terminated) as exc:
+        if on_main_thread:  # a second Ctrl-C while the line is written must not print a traceback
+            old_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        interrupted = isinstance(exc, KeyboardInterrupt)
+        print("cubicbrdf: interrupted" if interrupted else "cubicbrdf: terminated", file=sys.stderr)
+        return 130 if interrupted else 143
+    finally:
+        if on_main_thread:
+            signal.signal(signal.SIGTERM, old_term)
+            if old_int is not None:
+                signal.signal(signal.SIGINT, old_int)
+            sys.unraisablehook = old_hook
 
 
-def _main(argv: Sequence[str] | None) -> int:
+def _on_main_thread() -> bool:
+    import threading  # light; signal handlers can only be set on the main thread
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _main(argv) -> int:
+    from ._common import UsageError, error_line
+
+    command = None
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
-        if args.command is None:
+        command = args.command
+        if command is None:
             parser.print_help()
             return 2
         return args.func(args)
     except UsageError as exc:
-        print(str(exc), file=sys.stderr)
+        print(error_line(exc.command or command, exc), file=sys.stderr)
         return 2
     except RecursionError:  # pragma: no cover - input is checked for depth where it can nest
-        print("cubicbrdf: error: input nested too deeply", file=sys.stderr)
+        print(error_line(command, "input nested too deeply"), file=sys.stderr)
         return 2
     except MemoryError:
-        print("cubicbrdf: failed: out of memory (try a smaller --size)", file=sys.stderr)
+        print(error_line(command, "out of memory (try a smaller --size)"), file=sys.stderr)
         return 1
     except (ValueError, TypeError, KeyError) as exc:
         # the library's argument checks (bad n, method, size, scene value, ...)
-        print(f"cubicbrdf: error: {exc}", file=sys.stderr)
+        if _signal_in(exc) is not None:
+            raise
+        print(error_line(command, exc), file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"cubicbrdf: failed: {exc}", file=sys.stderr)
+        print(error_line(command, exc), file=sys.stderr)
         return 1
     except Exception as exc:  # a failure while running (GL, numba, a bug): one line, exit 1
-        print(f"cubicbrdf: failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if _signal_in(exc) is not None:
+            raise
+        print(error_line(command, f"{type(exc).__name__}: {exc}"), file=sys.stderr)
         return 1
 
 

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..render.limits import FPS_RANGE, MAX_BENCHMARK_FRAMES, MAX_FRAMES, MAX_RENDER_N
-from ._common import UsageError, model_spec, number
+from ._common import UsageError, error_line, model_spec, number
 from ._outputs import Outputs
 
 DEFAULT_OUTPUT = "cubicbrdf-render.png"
@@ -413,13 +413,13 @@ def _run(args: argparse.Namespace) -> int:
     try:
         return _cmd_render(args)
     except _NoGL as exc:
-        _err(str(exc))
+        print(error_line("render", exc), file=sys.stderr)
         return 1
     except GLUnavailableError as exc:  # pragma: no cover - _open_backend handles it
-        _err(f"no OpenGL: {exc}")
+        print(error_line("render", f"no OpenGL: {exc}"), file=sys.stderr)
         return 1
     except (FileNotFoundError, MeshFileError) as exc:
-        _err(f"error: {exc}")
+        print(error_line("render", exc), file=sys.stderr)
         return 2
 
 
