@@ -30,6 +30,14 @@ shape = "sphere"
 center = [0, 0, 0]
 radius = 1
 exponent_map = { pattern = "stripes", seed = 3 }
+""", "sg.toml": b"""[camera]
+eye = [0, 0, 5]
+target = [0, 0, 0]
+[[objects]]
+shape = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = { model = "sg", n = 2e8 }
 """}
 
 SCENE_OK = """[camera]
@@ -170,6 +178,16 @@ CASES = [
     # physical shading of the default scene on the cpu backend: one line, nothing else on stderr
     (["render", "--shading", "physical", "--backend", "cpu", "-o", "{d}/old.png"], 2,
      ["--backend cpu", "analytic spheres only"]),
+    # physical shading: exponents beyond what a lobe's c_n (and Mitsuba's sampling table) take, refused up front
+    # (Mitsuba found them inside its plugin: a 17-line traceback, exit 1)
+    (["render", "--scene", "spheres", "--backend", "mitsuba", "--shading", "physical", "--size", "32x18",
+      "--models", "poly8", "--n", "2e8", "-o", "{d}/old.png"], 2, ["--n 2e+08", "poly8", "n must be <= 1e+08"]),
+    (["render", "--scene", "spheres", "--backend", "mitsuba", "--size", "8x8", "--models", "sg", "--n", "5e9",
+      "-o", "{d}/old.png"], 2, ["--n 5e+09", "sg", "sampling table"]),
+    (["render", "--scene", "{d}/sg.toml", "--backend", "mitsuba", "--size", "8x8", "-o", "{d}/old.png"], 2,
+     ["--scene", "sg.toml", "objects[0]", "n = 2e+08"]),
+    ([*RENDER, "--shading", "physical", "--models", "exact,rational4", "--n", "2e8", "-o", "{d}/old.png"], 2,
+     ["--n 2e+08", "rational4", "1e+08"]),
 ]
 
 
@@ -199,6 +217,7 @@ def test_bad_command_lines(folder, capsys, monkeypatch, argv, code, words):
     captured = capsys.readouterr()
     lines = captured.err.splitlines()
     assert len(lines) == 1, captured.err
+    assert lines[0].startswith(f"cubicbrdf {argv[0]}: error: "), lines[0]  # one prefix for every command
     for word in words:
         assert word.format(d=folder) in lines[0], (word, lines[0])
     assert "Traceback" not in captured.err and ".part" not in captured.err and "PosixPath" not in captured.err

@@ -439,3 +439,48 @@ def test_a_signal_during_start_up_is_one_line(tmp_path, sig, code, word):
     finally:
         proc.kill()
     assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")
+
+
+# -- Ctrl-C / SIGTERM while Mitsuba renders ---------------------------------------------------------------
+
+
+def _mitsuba_llvm():
+    from _support import require
+
+    try:
+        import mitsuba  # noqa: F401
+    except ImportError as exc:
+        require("mitsuba", f"cannot import mitsuba ({exc}); pip install 'cubicbrdf[mitsuba]'")
+    if not os.path.exists(os.environ.get("DRJIT_LIBLLVM_PATH", "")):
+        require("libLLVM for Dr.Jit", "DRJIT_LIBLLVM_PATH names no file (tests/conftest.py sets it)")
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process ``pid`` and its threads (/proc/PID/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_while_mitsuba_renders(tmp_path, sig, code, word):
+    # Mitsuba wraps the interrupt raised in the plugin in a Dr.Jit RuntimeError (exit 1 once) and logs a coloured
+    # notice from its own SIGINT handler
+    _mitsuba_llvm()
+    old = tmp_path / "k.png"
+    old.write_bytes(b"OLD PNG")
+    proc = subprocess.Popen([sys.executable, "-m", "cubicbrdf", "render", "--scene", "spheres", "--backend", "mitsuba",
+                             "--shading", "physical", "--size", "320x180", "--spp", "4096", "-o", str(old)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 120
+        # CPU time, not wall time, says how far it got on a busy machine: the first pass of the render starts after
+        # about 1.1 s of it and takes 2.3 s more (measured on 2 cores); the whole render takes a minute
+        while _cpu_seconds(proc.pid) < 2.5:
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.05)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")
+    assert old.read_bytes() == b"OLD PNG" and listing(tmp_path) == ["k.png"]

@@ -278,15 +278,30 @@ def _check_physical_options(args: argparse.Namespace) -> None:
     if args.benchmark is not None:
         raise UsageError("cubicbrdf render: --benchmark times the rasteriser; it does not go with --backend mitsuba")
     try:
-        import mitsuba  # noqa: F401
+        import mitsuba
     except ImportError:
         raise UsageError("cubicbrdf render: --backend mitsuba needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from None
+    # The command's stderr holds its own lines only: errors reach it as exceptions (one line), and Mitsuba's
+    # warnings, its coloured Ctrl-C notice among them (logged from its own SIGINT handler), stay out.
+    mitsuba.set_log_level(mitsuba.LogLevel.Error)
     # Dr.Jit's LLVM backend (llvm_ad_rgb) needs a libLLVM it can use; Debian 12's libllvm19 (FACTS.md). The CLI,
     # not the library, points the process at it, unless the user already has.
     from ..integrations.mitsuba import LIBLLVM_HINT
 
     if os.path.exists(LIBLLVM_HINT):
         os.environ.setdefault("DRJIT_LIBLLVM_PATH", LIBLLVM_HINT)
+
+
+def _check_physical_exponents(scene, args: argparse.Namespace) -> None:
+    """Physical shading needs each lobe's c_n (Mitsuba also its sampling table): the exponents they take, up front."""
+    from ..render.mitsuba import ObjectValueError, check_scene
+
+    try:
+        check_scene(scene, sampling=args.backend == "mitsuba")
+    except ObjectValueError as exc:
+        by_n = args.n is not None and not scene.objects[exc.index].mapped
+        where = f"--n {args.n:g}" if by_n else f"--scene {args.scene or 'default'!r}"
+        raise UsageError(f"cubicbrdf render: {where}: physical shading: {exc}") from None
 
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
@@ -323,6 +338,9 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
         scene = replace(scene, shading=shading)
     check_render_exponents(scene.with_overrides(None, args.n),
                            None if args.scene is None else f"cubicbrdf render: --scene {args.scene!r}")
+    if shading == "physical":
+        for spec in shown:  # each model the scene is rendered with (exact, the reference, has a closed form)
+            _check_physical_exponents(scene_for_model(scene, spec, args.n), args)
     tonemap = args.tonemap if args.tonemap is not None else scene.tonemap
     exposure = args.exposure if args.exposure is not None else scene.exposure
     if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices

@@ -29,7 +29,15 @@ rasteriser does not, and that is where the two differ most
 JIT variants need Dr.Jit's wavefront mode (the plugin evaluates through
 numpy); :func:`render_mitsuba` switches it on for the render.
 
-Public objects: :class:`MitsubaResult`, :func:`render_mitsuba`, :func:`scene_dict`, :data:`INTEGRATORS`.
+Every value the plugin would refuse while Mitsuba loads or renders the scene
+(where Mitsuba turns the error into a multi-line RuntimeError of its own) is
+checked first, by :func:`check_scene`: the exponents of each object (its n,
+or its exponent map's largest n) against what its lobe's normalisation
+:math:`c_n` and its sampling table take (n <= 1e8 for every model without a
+closed form, :data:`~cubicbrdf.physical.normalization.MAX_QUADRATURE_N`).
+
+Public objects: :class:`MitsubaResult`, :func:`render_mitsuba`, :func:`check_scene`, :func:`scene_dict`,
+:data:`INTEGRATORS`.
 """
 
 from __future__ import annotations
@@ -45,7 +53,7 @@ from .exponent_maps import sphere_uv
 from .limits import check_render_exponents
 from .scene import Scene, Sphere, check_size
 
-__all__ = ["INTEGRATORS", "MitsubaResult", "VARIANTS", "render_mitsuba", "scene_dict"]
+__all__ = ["INTEGRATORS", "MitsubaResult", "VARIANTS", "check_scene", "render_mitsuba", "scene_dict"]
 
 INTEGRATORS = ("direct", "path")
 VARIANTS = ("llvm_ad_rgb", "scalar_rgb")
@@ -141,6 +149,63 @@ def scene_dict(scene: Scene, width: int, height: int, spp: int = 64, integrator:
         else:
             doc[f"object{i}"] = _mesh(f"object{i}", obj.shape, bsdf)
     return doc
+
+
+class ObjectValueError(ValueError):
+    """A value of one object that the Mitsuba plugin refuses; ``index`` is the object's position in the scene."""
+
+    def __init__(self, message: str, index: int) -> None:
+        super().__init__(message)
+        self.index = index
+
+
+def check_scene(scene: Scene, *, sampling: bool = True) -> None:
+    r"""Refuse, before Mitsuba starts, every object the ``cubicbrdf`` BSDF would fail on while rendering.
+
+    For each object the largest exponent it shades with (its material's n,
+    or the largest n of its exponent map) goes through what the plugin
+    computes: the normalisation :math:`c_n = 1 / (2\pi \int_0^1 f(x) x\,dx)`
+    and the half-vector sampling density. Models without a closed form
+    take n <= 1e8 there (their integral and sampling table are computed by
+    quadrature in float64).
+
+    Parameters
+    ----------
+    scene : Scene
+    sampling : bool, default True
+        Check the sampling density too (Mitsuba samples the lobe; the
+        rasteriser's physical shading needs only :math:`c_n`: False).
+
+    Raises
+    ------
+    ObjectValueError
+        A ``ValueError`` naming the object (``objects[i]``), its model and
+        the exponent, with ``index`` set.
+
+    Examples
+    --------
+    >>> from cubicbrdf.render.scene import builtin_scene
+    >>> check_scene(builtin_scene("spheres").with_overrides("exact", 1e10))
+    >>> check_scene(builtin_scene("spheres").with_overrides("poly8", 2e8))
+    Traceback (most recent call last):
+    ...
+    cubicbrdf.render.mitsuba.ObjectValueError: objects[0] (poly8, n = 2e+08): n must be <= 1e+08 for method 'poly8' (its integral is taken by quadrature in float64), got 200000000.0
+    """
+    from ..physical.bsdf import LocalBSDF
+
+    for i, obj in enumerate(scene.objects):
+        material = obj.material
+        bsdf = _material_bsdf(material)
+        n = obj.exponent_map.exponent_range()[1] if obj.mapped else float(material.n)
+        options = {"k": bsdf["k"]} if "k" in bsdf else {}
+        try:
+            local = LocalBSDF(bsdf["method"], options, False, material.cosine)
+            local.scale(n)
+            if sampling:
+                local.pdf(np.array([0.0, 0.0, 1.0]), np.array([0.0, 0.0, 1.0]), n, 0.5, 0.5)
+        except ValueError as exc:
+            source = "its exponent map's largest n" if obj.mapped else "n"
+            raise ObjectValueError(f"objects[{i}] ({bsdf['method']}, {source} = {n:g}): {exc}", i) from None
 
 
 def _exponent_function(obj: Any):
@@ -255,6 +320,7 @@ def render_mitsuba(scene: Scene, width: int, height: int, *, spp: int = 64, inte
     variant = check_choice(variant, VARIANTS, what="variant")
     width, height = check_size(width, height, samples=1, backend="cpu")
     check_render_exponents(scene)
+    check_scene(scene)
     mi = _mi()
     from ..integrations.mitsuba import register, set_exponent_function, wavefront
 
