@@ -19,6 +19,17 @@ from hypothesis import strategies as st
 
 from cubicbrdf.cli import main
 
+def _png8() -> bytes:
+    """A small 8-bit grey PNG: an exponent map the scene loader takes."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.new("L", (4, 4), 128).save(buf, format="PNG")
+    return buf.getvalue()
+
+
 # Files present in the folder before every run: outputs a failed command must not touch.
 OLD_FILES = {"old.png": b"OLD PNG", "old.csv": b"OLD CSV", "old.json": b"{}", "old.npy": b"OLD NPY",
              "old-exact.npy": b"OLD EXACT", "old.gif": b"OLD GIF", "old.glsl": b"OLD GLSL", "scene.toml": b"",
@@ -38,7 +49,18 @@ shape = "sphere"
 center = [0, 0, 0]
 radius = 1
 material = { model = "sg", n = 2e8 }
-"""}
+""", "map.json": b'''{"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}, "objects": [{"shape": "sphere",
+ "center": [0, 0, 0], "radius": 1, "exponent_map": {"file": "ok8.png"}}]}''', "ok8.png": _png8(),
+             "mesh.toml": b"""[camera]
+eye = [0, 0, 5]
+target = [0, 0, 0]
+[[objects]]
+shape = "mesh"
+file = "tri.obj"
+""", "tri.obj": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}
+# links made by the fixture: name -> (kind, what it links to)
+LINKS = {"link.png": ("symlink", "ok8.png"), "hard.png": ("hard", "ok8.png"), "tri.npy": ("hard", "tri.obj"),
+         "loop1": ("symlink", "loop2"), "loop2": ("symlink", "loop1")}
 
 SCENE_OK = """[camera]
 eye = [0, 0, 5]
@@ -188,6 +210,27 @@ CASES = [
      ["--scene", "sg.toml", "objects[0]", "n = 2e+08"]),
     ([*RENDER, "--shading", "physical", "--models", "exact,rational4", "--n", "2e8", "-o", "{d}/old.png"], 2,
      ["--n 2e+08", "rational4", "1e+08"]),
+    # an output that is an input of the same command: the render replaced the scene's own exponent map
+    (["render", "--scene", "{d}/map.json", "--size", "8x8", "-o", "{d}/ok8.png"], 2,
+     ["-o", "ok8.png'", "is the exponent map objects[0].exponent_map.file"]),
+    (["render", "--scene", "{d}/map.json", "--size", "8x8", "-o", "{d}/link.png"], 2,  # a symbolic link to it
+     ["-o", "link.png'", "exponent map", "ok8.png"]),
+    (["render", "--scene", "{d}/map.json", "--size", "8x8", "-o", "{d}/hard.png"], 2,  # a hard link to it
+     ["-o", "hard.png'", "exponent map", "ok8.png"]),
+    (["render", "--scene", "{d}/map.json", "--size", "8x8", "-o", "{d}/old.png", "--metrics", "{d}/map.json"], 2,
+     ["--metrics", "map.json'", "is the scene file"]),
+    (["render", "--scene", "{d}/mesh.toml", "--size", "8x8", "-o", "{d}/old.png", "--float-out", "{d}/tri.npy"], 2,
+     ["--float-out", "tri.npy'", "the mesh objects[0].file"]),
+    # explore --export: what the OS refused half-way (exit 1, its words), the current directory, edits
+    (["explore", "--export", "{d}/loop1"], 2, ["--export", "loop1'", "symbolic links"]),
+    (["explore", "--export", "{d}/" + "a" * 256], 2, ["--export", "aaaa", "too long"]),
+    (["explore", "--export", "/proc"], 2, ["--export '/proc'", "mount point"]),
+    (["explore", "--export", "."], 2, ["--export '.'", "current directory"]),
+    (["explore", "--export", "{d}"], 2, ["--export", "current directory"]),
+    (["explore", "--force"], 2, ["--force", "--export"]),
+    # explore --port: ASCII digits only (int() took these); --export makes a regression exit, not serve
+    *[(["explore", "--port", port, "--export", "{d}/site"], 2, ["--port", f"invalid port: {port!r}"])
+      for port in ("8_0", "+80", "\u0668\u0660", " 80")],
 ]
 
 
@@ -199,13 +242,16 @@ def _ids(case) -> str:
 def folder(tmp_path):
     for name, data in OLD_FILES.items():
         (tmp_path / name).write_bytes(data)
+    for name, (kind, to) in LINKS.items():
+        (os.symlink if kind == "symlink" else os.link)(to if kind == "symlink" else tmp_path / to, tmp_path / name)
     os.mkfifo(tmp_path / "fifo.csv")
     os.mkfifo(tmp_path / "fifo.toml")
     return tmp_path
 
 
 def _snapshot(folder) -> dict[str, bytes | str]:
-    return {p.name: ("<fifo>" if p.is_fifo() else p.read_bytes()) for p in folder.iterdir()}
+    return {p.name: ("<fifo>" if p.is_fifo() else f"-> {os.readlink(p)}" if p.is_symlink() else p.read_bytes())
+            for p in folder.iterdir()}
 
 
 @pytest.mark.parametrize("argv, code, words", CASES, ids=[_ids(c) for c in CASES])

@@ -484,3 +484,37 @@ def test_a_signal_while_mitsuba_renders(tmp_path, sig, code, word):
         proc.kill()
     assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")
     assert old.read_bytes() == b"OLD PNG" and listing(tmp_path) == ["k.png"]
+
+
+# -- explore --export over a previous export, or over the user's own folder ------------------------------------
+
+
+def test_export_over_edited_files_is_refused_unless_forced(tmp_path, capsys):
+    site = tmp_path / "site"
+    assert main(["explore", "--export", str(site)]) == 0
+    (site / "index.html").write_bytes(b"<!-- my notes -->")
+    (site / "config.json").write_bytes(b"{}")
+    before = {p: p.read_bytes() for p in site.rglob("*") if p.is_file()}
+    capsys.readouterr()
+    assert main(["explore", "--export", str(site)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "config.json, index.html" in err and "--force" in err
+    assert {p: p.read_bytes() for p in site.rglob("*") if p.is_file()} == before
+    assert listing(tmp_path) == ["site"]
+    assert main(["explore", "--export", str(site), "--force"]) == 0
+    assert "replacing 2 edited file(s)" in capsys.readouterr().err
+    assert (site / "index.html").read_bytes() != b"<!-- my notes -->"
+
+
+@pytest.mark.parametrize("where", [".", "{d}", "{d}/.."])
+def test_export_onto_the_working_directory_is_refused(tmp_path, capsys, monkeypatch, where):
+    # the working directory held a previous export and the user's files beside nothing else: never replaced
+    monkeypatch.chdir(tmp_path)
+    assert main(["explore", "--export", "."]) == 2  # even empty: it would be replaced whole
+    assert main(["explore", "--export", str(tmp_path / "sub")]) == 0
+    monkeypatch.chdir(tmp_path / "sub")
+    before = sorted(p.name for p in (tmp_path / "sub").iterdir())
+    capsys.readouterr()
+    assert main(["explore", "--export", where.format(d=tmp_path / "sub")]) == 2
+    assert "current directory" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == before and listing(tmp_path) == ["sub"]

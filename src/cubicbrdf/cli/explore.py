@@ -1,7 +1,7 @@
 """``cubicbrdf explore``: the explorer in the browser, served on 127.0.0.1 or exported as static files.
 
     cubicbrdf explore [--port P] [--no-browser] [--bench FILE]
-    cubicbrdf explore --export DIR [--bench FILE]
+    cubicbrdf explore --export DIR [--bench FILE] [--force]
 
 Serving: the site (:func:`cubicbrdf.explorer.page.site_files`, generated now
 from the package's sources) is written to a temporary folder and served by
@@ -13,14 +13,20 @@ requests are logged on stderr.
 written into a hidden folder beside DIR, which is renamed into place when
 complete. DIR must be new, empty, or a previous export (recognised by its
 manifest, holding nothing the export did not write); anything else is
-refused (exit 2), so no folder of the user's is ever replaced. ``--export``
-never opens a browser (``--no-browser`` is accepted and changes nothing);
-``--port`` is refused with it.
+refused (exit 2), so no folder of the user's is ever replaced. A previous
+export whose files were edited since (their sha256 differs from the
+manifest's) is refused too, naming them, unless ``--force`` is given. Also
+refused up front, exit 2 naming DIR: the current directory or a folder that
+holds it (``--export .``), a mount point, a link loop, a name longer than
+the file system takes, and a folder that holds the ``--bench`` file.
+``--export`` never opens a browser (``--no-browser`` is accepted and changes
+nothing); ``--port`` is refused with it.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import shutil
@@ -33,6 +39,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ._common import UsageError
+from ._inputs import Inputs
 
 __all__ = ["register"]
 
@@ -41,10 +48,12 @@ _BENCH_MAX_BYTES = 16 << 20  # a bench JSON is tens of kB
 
 
 def _port(text: str) -> int:
-    try:
-        value = int(text, 10)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid port: {text!r} (an integer in 0..65535; 0 picks a free one)") from None
+    # ASCII digits only: int() also takes '8_0', '+80', ' 80' and other scripts' digits ('٨٠')
+    if not (0 < len(text) <= 5 and all("0" <= c <= "9" for c in text)):
+        shown = text if text.lstrip("-").isascii() and text.lstrip("-").isdigit() else repr(text)
+        raise argparse.ArgumentTypeError(f"invalid port: {shown} (an integer in 0..65535 in the digits 0-9; "
+                                         "0 picks a free one)")
+    value = int(text)
     if not 0 <= value <= 65535:
         raise argparse.ArgumentTypeError(f"invalid port: {value} (an integer in 0..65535; 0 picks a free one)")
     return value
@@ -103,7 +112,49 @@ def _umask() -> int:
     return mask
 
 
-def _export(files: Mapping[str, bytes], target: str) -> Path:
+def _edited(folder: Path) -> list[str]:
+    """Files of the previous export in ``folder`` whose sha256 is no longer the one its manifest recorded."""
+    from ..explorer.page import MANIFEST
+
+    try:
+        listed = json.loads((folder / MANIFEST).read_text())["files"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []  # is_previous_export has refused such a manifest already
+    edited = []
+    for rel, digest in sorted(listed.items()):
+        path = folder.joinpath(*str(rel).split("/"))
+        try:
+            if path.is_file() and hashlib.sha256(path.read_bytes()).hexdigest() != digest:
+                edited.append(str(rel))
+        except OSError:
+            edited.append(str(rel))
+    return edited
+
+
+def _check_export_path(where: str, target: str, final: Path) -> None:
+    """What the OS would refuse half-way (a link loop, a name too long, a mount point): exit 2 before anything."""
+    try:
+        os.stat(target)
+    except (FileNotFoundError, NotADirectoryError):  # a new folder; a file on the way is named below
+        pass
+    except OSError as exc:  # ELOOP, ENAMETOOLONG, EACCES, ...
+        raise UsageError(f"{where}: {exc.strerror or exc}") from None
+    try:
+        name_max = os.pathconf(final.parent, "PC_NAME_MAX") if final.parent.is_dir() else 255
+    except (OSError, ValueError):
+        name_max = 255
+    if len(os.fsencode(final.name)) > name_max:
+        raise UsageError(f"{where}: the name is {len(os.fsencode(final.name))} bytes long; this file system takes "
+                         f"at most {name_max}")
+    if final.is_dir() and os.path.ismount(final):
+        raise UsageError(f"{where} is a mount point; an export replaces its folder, so give a folder inside it")
+    here = Path(os.path.realpath(os.getcwd()))
+    if final == here or final in here.parents:
+        raise UsageError(f"{where} is the current directory or holds it; give a new folder (an export replaces "
+                         "its folder whole)")
+
+
+def _export(files: Mapping[str, bytes], target: str, force: bool = False, inputs: Inputs | None = None) -> Path:
     """Write ``files`` as the folder ``target``, all or nothing (module docstring)."""
     from ..explorer.page import is_previous_export
 
@@ -111,6 +162,9 @@ def _export(files: Mapping[str, bytes], target: str) -> Path:
     if target.strip() == "":
         raise UsageError(f"{where}: not a directory name")
     final = Path(os.path.realpath(target))  # through a symbolic link, to the folder it names
+    _check_export_path(where, target, final)
+    if inputs is not None:
+        inputs.check_folder(final, "--export")
     replacing = False
     if final.exists() and not final.is_dir():
         raise UsageError(f"{where} exists and is not a directory")
@@ -119,6 +173,14 @@ def _export(files: Mapping[str, bytes], target: str) -> Path:
         if not ok:
             raise UsageError(f"{where} is not empty and not a previous export: {why}; "
                              "give a new or empty directory, or a folder that explore --export wrote")
+        edited = _edited(final)
+        shown = ", ".join(edited[:3]) + (f" and {len(edited) - 3} more" if len(edited) > 3 else "")
+        if edited and force:
+            print(f"cubicbrdf explore: --force: replacing {len(edited)} edited file(s) of the previous export "
+                  f"({shown})", file=sys.stderr)
+        elif edited:
+            raise UsageError(f"{where} is a previous export with files changed since it was written ({shown}); "
+                             "replacing it would lose those changes: --force replaces them")
         replacing = True
     if not final.parent.is_dir():
         parent = str(Path(target).parent)
@@ -168,10 +230,15 @@ def _cmd_explore(args: argparse.Namespace) -> int:
 
     if args.export is not None and args.port is not None:
         raise UsageError("cubicbrdf explore: --port has no effect with --export (an export is not served)")
+    if args.force and args.export is None:
+        raise UsageError("cubicbrdf explore: --force replaces edited files of a previous export; it needs --export")
     bench = _bench(args.bench) if args.bench is not None else None
     files = site_files(bench)
     if args.export is not None:
-        _export(files, args.export)
+        inputs = Inputs("cubicbrdf explore")
+        if args.bench is not None:
+            inputs.add(args.bench, "--bench")
+        _export(files, args.export, force=args.force, inputs=inputs)
         size = sum(len(b) for b in files.values())
         print(f"wrote the explorer ({len(files)} files, {size / 1e6:.1f} MB) to {args.export}; "
               f"it works from any static web server", file=sys.stderr)
@@ -208,6 +275,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-browser", action="store_true", help="print the URL only; do not open a browser")
     p.add_argument("--export", default=None, metavar="DIR",
                    help="write the page as static files into DIR (new, empty, or a previous export) and exit")
+    p.add_argument("--force", action="store_true",
+                   help="with --export: replace a previous export even where its files were edited since")
     p.add_argument("--bench", default=None, metavar="FILE",
                    help="a `cubicbrdf bench` JSON: show its measured GL cost of each model")
     p.set_defaults(func=_cmd_explore)

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..render.limits import FPS_RANGE, MAX_BENCHMARK_FRAMES, MAX_FRAMES, MAX_RENDER_N
 from ._common import UsageError, error_line, model_spec, number
+from ._inputs import GuardedOutputs, Inputs, scene_inputs
 from ._outputs import Outputs
 
 DEFAULT_OUTPUT = "cubicbrdf-render.png"
@@ -253,7 +254,10 @@ def _cmd_render(args: argparse.Namespace) -> int:
     metrics_path = Path(args.metrics) if args.metrics else None
     if metrics_path is not None and metrics_path.suffix.lower() != ".json":
         raise UsageError(f"cubicbrdf render: --metrics {str(metrics_path)!r} must end in .json")
-    with Outputs("cubicbrdf render") as out:
+    inputs = Inputs("cubicbrdf render")  # no output may replace the scene, its meshes or its exponent maps
+    for path, what in scene_inputs(args.scene) if args.scene is not None else ():
+        inputs.add(path, what)
+    with GuardedOutputs("cubicbrdf render", inputs) as out:
         return _render_into(out, args, main_job, models, width, height, frames, output, float_out, metrics_path)
 
 
