@@ -7,6 +7,7 @@ import concurrent.futures
 import contextlib
 import http.client
 import os
+import re
 import socket
 import threading
 import time
@@ -361,3 +362,77 @@ def test_every_file_inside_is_reachable_by_its_plain_path(tmp_path_factory, rel)
     if "/" in rel:
         assert resolve_request_path(root, "/" + rel.replace("/", "%2f")) is None  # an encoded separator is not one
         assert resolve_request_path(root, "/" + rel.replace("/", "%2F")) is None
+
+
+# -- the request log: escaped, whole lines, never a stall -------------------------------------------------------
+
+
+@pytest.mark.parametrize("target", [b"/\x1b]0;PWNED\x07\x1b[2J\x1b[3J", b"/%1b]0;PWNED%07", b"/\x9b31m\x7f"])
+def test_the_log_escapes_control_characters(site, target):
+    lines = []
+    with running(site, log=lines.append) as server:
+        raw(server, b"GET " + target + b" HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n")
+        deadline = time.monotonic() + 5
+        while not lines and time.monotonic() < deadline:
+            time.sleep(0.01)
+    assert lines
+    for line in lines:
+        assert not any(ord(c) < 0x20 or 0x7F <= ord(c) < 0xA0 for c in line), repr(line)
+    if b"\x1b" in target:
+        assert "\\x1b]0;PWNED\\x07\\x1b[2J" in lines[0]
+
+
+def test_a_failing_log_callback_does_not_fail_the_request(site):
+    def broken(line):
+        raise OSError(5, "Input/output error")
+
+    with running(site, log=broken) as server:
+        assert get(server, "/index.html")[0] == 200
+
+
+class _Stream:
+    """A stream that records each write and, while ``hold`` is clear, blocks in write (a stalled terminal)."""
+
+    def __init__(self):
+        self.writes, self.hold = [], threading.Event()
+
+    def write(self, text):
+        self.hold.wait(30)
+        self.writes.append(text)
+
+    def flush(self):
+        pass
+
+
+def test_the_log_writer_never_interleaves_lines_from_many_threads():
+    from cubicbrdf.cli.explore import _LogWriter
+
+    stream = _Stream()
+    stream.hold.set()
+    log = _LogWriter(stream, capacity=10_000)
+    lines = [f"thread {t} line {i} " + "x" * 200 for t in range(8) for i in range(200)]
+    with concurrent.futures.ThreadPoolExecutor(8) as pool:
+        list(pool.map(log, lines))
+    log.close(timeout=30)
+    assert all(w.endswith("\n") for w in stream.writes)  # one write a line: nothing can come between its parts
+    assert sorted(w[:-1] for w in stream.writes) == sorted(lines)
+
+
+def test_a_stalled_log_stream_drops_lines_and_counts_them():
+    from cubicbrdf.cli.explore import _LogWriter
+
+    stream = _Stream()  # blocked: the writer thread waits in its first write
+    log = _LogWriter(stream, capacity=50)
+    caller = threading.Thread(target=lambda: [log(f"line {i}") for i in range(1000)])
+    caller.start()
+    caller.join(30)
+    assert not caller.is_alive()  # every call returned while the stream was stalled
+    stream.hold.set()
+    log.close(timeout=30)
+    written = [w[:-1] for w in stream.writes]
+    pattern = re.compile(r"cubicbrdf explore: (\d+) log line\(s\) dropped \(stderr was too slow\)")
+    counts = [int(m[1]) for m in map(pattern.fullmatch, written) if m]
+    kept = [int(w.split()[1]) for w in written if not pattern.fullmatch(w)]
+    # the queue's 50, and the line or two the writer thread held when the stream stalled
+    assert 1 <= len(counts) <= 2 and 50 <= len(kept) <= 52 and kept == sorted(kept)
+    assert sum(counts) + len(kept) == 1000  # every line is written or counted

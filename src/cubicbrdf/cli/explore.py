@@ -221,8 +221,57 @@ def _export(files: Mapping[str, bytes], target: str, force: bool = False, inputs
     return final
 
 
-def _log(line: str) -> None:
-    print(line, file=sys.stderr, flush=True)
+class _LogWriter:
+    """The request log on a stream, written by one thread of its own from a bounded queue.
+
+    Request threads only enqueue (never block): each line is written whole by
+    the writer thread, so lines from several requests never interleave, and a
+    slow stream (a terminal scrolled back, a full pipe) cannot stall the
+    server. When ``capacity`` lines are waiting, new ones are dropped and
+    counted; the count is written as a line of its own once the stream
+    catches up.
+    """
+
+    def __init__(self, stream, capacity: int = 1000) -> None:
+        import queue
+
+        self._stream = stream
+        self._queue: queue.Queue[str | None] = queue.Queue(maxsize=capacity)
+        self._full = queue.Full
+        self._dropped = 0
+        self._lock = threading.Lock()
+        self._thread = threading.Thread(target=self._run, name="cubicbrdf-explore-log", daemon=True)
+        self._thread.start()
+
+    def __call__(self, line: str) -> None:
+        try:
+            self._queue.put_nowait(line)
+        except self._full:
+            with self._lock:
+                self._dropped += 1
+
+    def _run(self) -> None:
+        while True:
+            line = self._queue.get()
+            if line is None:
+                return
+            with self._lock:
+                dropped, self._dropped = self._dropped, 0
+            try:
+                if dropped:
+                    self._stream.write(f"cubicbrdf explore: {dropped} log line(s) dropped (stderr was too slow)\n")
+                self._stream.write(line + "\n")
+                self._stream.flush()
+            except (OSError, ValueError):  # a closed or broken stream: the server goes on without its log
+                pass
+
+    def close(self, timeout: float = 1.0) -> None:
+        """Write what is queued (for at most ``timeout`` seconds), then stop."""
+        try:
+            self._queue.put(None, timeout=timeout)
+        except self._full:
+            return
+        self._thread.join(timeout)
 
 
 def _cmd_explore(args: argparse.Namespace) -> int:
@@ -248,9 +297,11 @@ def _cmd_explore(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="cubicbrdf-explore-") as root:
         _write_tree(files, Path(root))
         port = 0 if args.port is None else args.port
+        log = _LogWriter(sys.stderr)
         try:
-            server = ExplorerServer(root, port, log=_log)
+            server = ExplorerServer(root, port, log=log)
         except OSError as exc:
+            log.close()
             raise UsageError(f"cubicbrdf explore: --port {port}: cannot listen on 127.0.0.1:{port} "
                              f"({exc.strerror or exc})") from None
         try:
@@ -263,6 +314,7 @@ def _cmd_explore(args: argparse.Namespace) -> int:
             server.serve_forever()
         finally:
             server.server_close()
+            log.close()
     return 0  # pragma: no cover - serve_forever returns only when shut down from another thread
 
 

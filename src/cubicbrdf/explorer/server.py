@@ -28,9 +28,11 @@ with the defences a local tool needs:
   ``text/javascript``, as ES modules require).
 
 The server never prints: each request's line goes to the ``log`` callback
-when one is given.
+when one is given, with its control characters escaped as ``\xNN`` (as
+http.server's own log does).
 
-Public objects: :class:`ExplorerServer`, :data:`CONTENT_TYPES`, :func:`resolve_request_path`.
+Public objects: :class:`ExplorerServer`, :data:`CONTENT_TYPES`, :func:`escape_controls`,
+:func:`resolve_request_path`.
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ import urllib.parse
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["CONTENT_TYPES", "ExplorerServer", "resolve_request_path"]
+__all__ = ["CONTENT_TYPES", "ExplorerServer", "escape_controls", "resolve_request_path"]
 
 HOST = "127.0.0.1"
 
@@ -227,8 +229,25 @@ class _Handler(http.server.BaseHTTPRequestHandler):
     do_POST = do_PUT = do_DELETE = do_PATCH = do_OPTIONS = do_TRACE = do_CONNECT = _not_allowed  # noqa: N815
 
     def log_message(self, format: str, *args: object) -> None:  # noqa: A002 - http.server's signature
-        if self.server.log is not None:
-            self.server.log(f"{self.address_string()} {format % args}")
+        self.server.emit(f"{self.address_string()} {format % args}")
+
+
+# C0 and C1 control characters, DEL included, as http.server's own log_message escapes them
+_CONTROLS = {c: f"\\x{c:02x}" for c in (*range(0x20), *range(0x7F, 0xA0))}
+
+
+def escape_controls(text: str) -> str:
+    r"""``text`` with every control character written as ``\xNN``: a request line cannot drive the terminal.
+
+    A request for ``/\x1b]0;PWNED\x07\x1b[2J`` (percent-decoded or not) would
+    otherwise retitle and clear the terminal of whoever reads the log.
+
+    Examples
+    --------
+    >>> escape_controls("GET /\x1b[2J HTTP/1.1")
+    'GET /\\x1b[2J HTTP/1.1'
+    """
+    return text.translate(_CONTROLS)
 
 
 class ExplorerServer(http.server.ThreadingHTTPServer):
@@ -248,7 +267,9 @@ class ExplorerServer(http.server.ThreadingHTTPServer):
     max_connections : int
         Connections served at once (>= 1); one more is closed unanswered.
     log : callable, optional
-        Called with one line per request (and per error); nothing is printed.
+        Called with one line per request (and per error), control characters
+        escaped (:func:`escape_controls`), from the request's thread; nothing
+        is printed. An exception it raises is ignored.
 
     Raises
     ------
@@ -320,4 +341,13 @@ class ExplorerServer(http.server.ThreadingHTTPServer):
         if self.log is not None:
             import traceback
 
-            self.log(f"{client_address[0]} error: {traceback.format_exc(limit=1).strip().splitlines()[-1]}")
+            self.emit(f"{client_address[0]} error: {traceback.format_exc(limit=1).strip().splitlines()[-1]}")
+
+    def emit(self, line: str) -> None:
+        """Hand ``line`` to the ``log`` callback with its control characters escaped (never raises)."""
+        if self.log is None:
+            return
+        try:
+            self.log(escape_controls(line))
+        except Exception:  # noqa: BLE001 - a failing log must not fail the request or the server
+            pass
