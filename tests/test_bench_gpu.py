@@ -61,7 +61,7 @@ def test_no_cuda_device_is_reported(no_cupy):
 def test_cli_only_gpu_without_a_device_fails_and_writes_nothing(no_cupy, tmp_path, capsys):
     out = tmp_path / "gpu.json"
     assert main(["bench", "--only", "gpu", "--json", str(out)]) == 1
-    assert "cubicbrdf bench: failed: --only gpu: no CUDA device: CuPy is not importable" in capsys.readouterr().err
+    assert "cubicbrdf bench: error: --only gpu: no CUDA device: CuPy is not importable" in capsys.readouterr().err
     assert not out.exists() and not list(tmp_path.iterdir())
 
 

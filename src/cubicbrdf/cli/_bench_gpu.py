@@ -25,7 +25,7 @@ def run_gpu(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, Any] 
         print(f"cubicbrdf bench: gpu {', '.join(failed)} failed (recorded in the JSON)", file=sys.stderr)
     if not result["available"]:
         if parts == ("gpu",):
-            print(f"cubicbrdf bench: failed: --only gpu: {result['reason']}", file=sys.stderr)
+            print(f"cubicbrdf bench: error: --only gpu: {result['reason']}", file=sys.stderr)
             return None
         print(f"cubicbrdf bench: {result['reason']}; skipping gpu", file=sys.stderr)
     return result

@@ -189,7 +189,7 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
             renderer = Renderer()
         except GLUnavailableError as exc:
             if not set(CPU_PARTS) & set(parts):
-                print(f"cubicbrdf bench: failed: --only {','.join(parts)} needs OpenGL, and there is none ({exc})",
+                print(f"cubicbrdf bench: error: --only {','.join(parts)} needs OpenGL, and there is none ({exc})",
                       file=sys.stderr)
                 return None
             skipped = [p for p in ("gl", "frame", "per_fragment") if p in parts] + (["cpu's frame x"] if "cpu" in parts else [])
