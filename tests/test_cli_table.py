@@ -92,6 +92,9 @@ CASES = [
     (["eval", "--n", "5", "--k", "2", "0.5"], 2, ["unexpected keyword option", "k"]),
     (["eval", "--n", "5", "--dtype", "float16", "0.5"], 2, ["--dtype", "'float16'"]),
     (["eval", "0.5"], 2, ["--n"]),
+    # unknown arguments: the top-level parser raises them, the line still names the command
+    (["demo", "x"], 2, ["unrecognized arguments: x"]),
+    ([*RENDER, "--bogus"], 2, ["unrecognized arguments: --bogus"]),
     # table: numbers, paths, contradictions
     (["table", "--n-max", "0"], 2, ["--n-max", "0"]),
     (["table", "--n-max", "-5"], 2, ["--n-max", "-5"]),

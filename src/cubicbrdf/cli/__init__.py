@@ -109,7 +109,7 @@ def _on_main_thread() -> bool:
 def _main(argv) -> int:
     from ._common import UsageError, error_line
 
-    command = None
+    command = parser = None
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -119,7 +119,7 @@ def _main(argv) -> int:
             return 2
         return args.func(args)
     except UsageError as exc:
-        print(error_line(exc.command or command, exc), file=sys.stderr)
+        print(error_line(exc.command or command or _command_in(argv, parser), exc), file=sys.stderr)
         return 2
     except RecursionError:  # pragma: no cover - input is checked for depth where it can nest
         print(error_line(command, "input nested too deeply"), file=sys.stderr)
@@ -141,6 +141,17 @@ def _main(argv) -> int:
             raise
         print(error_line(command, f"{type(exc).__name__}: {exc}"), file=sys.stderr)
         return 1
+
+
+def _command_in(argv, parser) -> str | None:
+    """The subcommand named in ``argv`` (for errors the top-level parser raises: ``demo x``), if any."""
+    import argparse
+
+    if parser is None:
+        return None
+    names = next((a.choices for a in parser._actions if isinstance(a, argparse._SubParsersAction)), {})
+    words = [w for w in (sys.argv[1:] if argv is None else argv) if not str(w).startswith("-")]
+    return words[0] if words and words[0] in names else None
 
 
 if __name__ == "__main__":  # pragma: no cover
