@@ -518,3 +518,14 @@ def test_export_onto_the_working_directory_is_refused(tmp_path, capsys, monkeypa
     assert main(["explore", "--export", where.format(d=tmp_path / "sub")]) == 2
     assert "current directory" in capsys.readouterr().err
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == before and listing(tmp_path) == ["sub"]
+
+
+def test_a_libllvm_path_that_names_no_file_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    # Dr.Jit printed two lines of its own and failed half-way (exit 1)
+    _mitsuba_llvm()
+    monkeypatch.setenv("DRJIT_LIBLLVM_PATH", str(tmp_path / "nolib.so"))
+    no_backend(monkeypatch)
+    out = tmp_path / "k.png"
+    assert main(["render", "--scene", "spheres", "--backend", "mitsuba", "--size", "8x8", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "DRJIT_LIBLLVM_PATH" in err and "nolib.so" in err and listing(tmp_path) == []

@@ -294,6 +294,11 @@ def _check_physical_options(args: argparse.Namespace) -> None:
 
     if os.path.exists(LIBLLVM_HINT):
         os.environ.setdefault("DRJIT_LIBLLVM_PATH", LIBLLVM_HINT)
+    named = os.environ.get("DRJIT_LIBLLVM_PATH")
+    if (args.mitsuba_variant or "llvm_ad_rgb").startswith("llvm") and named and not os.path.isfile(named):
+        # Dr.Jit would print its own lines about it and fail half-way; an LLVM it cannot use aborts the process
+        raise UsageError(f"cubicbrdf render: --mitsuba-variant llvm_ad_rgb: DRJIT_LIBLLVM_PATH {named!r} names no "
+                         "file (unset it, point it at a libLLVM Dr.Jit can use, or use --mitsuba-variant scalar_rgb)")
 
 
 def _check_physical_exponents(scene, args: argparse.Namespace) -> None:
