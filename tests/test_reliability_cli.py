@@ -421,7 +421,7 @@ def _catches(pid: int, sig: int) -> bool:
 def test_the_command_line_module_imports_nothing_heavy():
     # main() installs its signal handling first; numpy and the registry come after it
     code = "import sys, cubicbrdf.cli; print(sorted(m for m in ('numpy', 'cubicbrdf.lobes', 'argparse') if m in sys.modules))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    out = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "[]", out.stderr
 
 
