@@ -529,3 +529,15 @@ def test_a_libllvm_path_that_names_no_file_is_refused_up_front(tmp_path, capsys,
     assert main(["render", "--scene", "spheres", "--backend", "mitsuba", "--size", "8x8", "-o", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "DRJIT_LIBLLVM_PATH" in err and "nolib.so" in err and listing(tmp_path) == []
+
+
+def test_export_into_the_folder_of_its_own_bench_file_is_refused(tmp_path, capsys):
+    site = tmp_path / "site"
+    site.mkdir()
+    bench = site / "bench.json"
+    bench.write_bytes((Path(__file__).parent.parent / "docs" / "figures" / "bench.json").read_bytes())
+    before = bench.read_bytes()
+    assert main(["explore", "--export", str(site), "--bench", str(bench)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--bench" in err and "bench.json" in err and "an input of this command" in err
+    assert bench.read_bytes() == before and listing(site) == ["bench.json"] and listing(tmp_path) == ["site"]

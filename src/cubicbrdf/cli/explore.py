@@ -164,7 +164,7 @@ def _export(files: Mapping[str, bytes], target: str, force: bool = False, inputs
     final = Path(os.path.realpath(target))  # through a symbolic link, to the folder it names
     _check_export_path(where, target, final)
     if inputs is not None:
-        inputs.check_folder(final, "--export")
+        inputs.check_folder(target, "--export")
     replacing = False
     if final.exists() and not final.is_dir():
         raise UsageError(f"{where} exists and is not a directory")
