@@ -404,4 +404,140 @@ def test_write_errors_name_the_option_once(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(cli_render, "_png_writer", full)
     assert main([*CPU_RENDER, "-o", str(tmp_path / "a.png")]) == 1
     err = capsys.readouterr().err
-    assert err == f"cubicbrdf: failed: -o {str(tmp_path / 'a.png')!r}: No space left on device\n"
+    assert err == f"cubicbrdf render: error: -o {str(tmp_path / 'a.png')!r}: No space left on device\n"
+
+
+# -- a signal during start-up, while the package imports ------------------------------------------------------
+
+
+def _catches(pid: int, sig: int) -> bool:
+    """Whether process ``pid`` has a handler for ``sig`` (its SigCgt mask in /proc)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    return False
+
+
+def test_the_command_line_module_imports_nothing_heavy():
+    # main() installs its signal handling first; numpy and the registry come after it
+    code = "import sys, cubicbrdf.cli; print(sorted(m for m in ('numpy', 'cubicbrdf.lobes', 'argparse') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "[]", out.stderr
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_during_start_up_is_one_line(tmp_path, sig, code, word):
+    proc = subprocess.Popen([sys.executable, "-m", "cubicbrdf", "table", "--n-max", "3"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while not _catches(proc.pid, signal.SIGTERM):  # main() has started: the heavy imports are next
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.001)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")
+
+
+# -- Ctrl-C / SIGTERM while Mitsuba renders ---------------------------------------------------------------
+
+
+def _mitsuba_llvm():
+    from _support import require
+
+    try:
+        import mitsuba  # noqa: F401
+    except ImportError as exc:
+        require("mitsuba", f"cannot import mitsuba ({exc}); pip install 'cubicbrdf[mitsuba]'")
+    if not os.path.exists(os.environ.get("DRJIT_LIBLLVM_PATH", "")):
+        require("libLLVM for Dr.Jit", "DRJIT_LIBLLVM_PATH names no file (tests/conftest.py sets it)")
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process ``pid`` and its threads (/proc/PID/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_while_mitsuba_renders(tmp_path, sig, code, word):
+    # Mitsuba wraps the interrupt raised in the plugin in a Dr.Jit RuntimeError (exit 1 once) and logs a coloured
+    # notice from its own SIGINT handler
+    _mitsuba_llvm()
+    old = tmp_path / "k.png"
+    old.write_bytes(b"OLD PNG")
+    proc = subprocess.Popen([sys.executable, "-m", "cubicbrdf", "render", "--scene", "spheres", "--backend", "mitsuba",
+                             "--shading", "physical", "--size", "320x180", "--spp", "4096", "-o", str(old)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 120
+        # CPU time, not wall time, says how far it got on a busy machine: the first pass of the render starts after
+        # about 1.1 s of it and takes 2.3 s more (measured on 2 cores); the whole render takes a minute
+        while _cpu_seconds(proc.pid) < 2.5:
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.05)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert (proc.returncode, err, out) == (code, f"cubicbrdf: {word}\n", "")
+    assert old.read_bytes() == b"OLD PNG" and listing(tmp_path) == ["k.png"]
+
+
+# -- explore --export over a previous export, or over the user's own folder ------------------------------------
+
+
+def test_export_over_edited_files_is_refused_unless_forced(tmp_path, capsys):
+    site = tmp_path / "site"
+    assert main(["explore", "--export", str(site)]) == 0
+    (site / "index.html").write_bytes(b"<!-- my notes -->")
+    (site / "config.json").write_bytes(b"{}")
+    before = {p: p.read_bytes() for p in site.rglob("*") if p.is_file()}
+    capsys.readouterr()
+    assert main(["explore", "--export", str(site)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "config.json, index.html" in err and "--force" in err
+    assert {p: p.read_bytes() for p in site.rglob("*") if p.is_file()} == before
+    assert listing(tmp_path) == ["site"]
+    assert main(["explore", "--export", str(site), "--force"]) == 0
+    assert "replacing 2 edited file(s)" in capsys.readouterr().err
+    assert (site / "index.html").read_bytes() != b"<!-- my notes -->"
+
+
+@pytest.mark.parametrize("where", [".", "{d}", "{d}/.."])
+def test_export_onto_the_working_directory_is_refused(tmp_path, capsys, monkeypatch, where):
+    # the working directory held a previous export and the user's files beside nothing else: never replaced
+    monkeypatch.chdir(tmp_path)
+    assert main(["explore", "--export", "."]) == 2  # even empty: it would be replaced whole
+    assert main(["explore", "--export", str(tmp_path / "sub")]) == 0
+    monkeypatch.chdir(tmp_path / "sub")
+    before = sorted(p.name for p in (tmp_path / "sub").iterdir())
+    capsys.readouterr()
+    assert main(["explore", "--export", where.format(d=tmp_path / "sub")]) == 2
+    assert "current directory" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == before and listing(tmp_path) == ["sub"]
+
+
+def test_a_libllvm_path_that_names_no_file_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    # Dr.Jit printed two lines of its own and failed half-way (exit 1)
+    _mitsuba_llvm()
+    monkeypatch.setenv("DRJIT_LIBLLVM_PATH", str(tmp_path / "nolib.so"))
+    no_backend(monkeypatch)
+    out = tmp_path / "k.png"
+    assert main(["render", "--scene", "spheres", "--backend", "mitsuba", "--size", "8x8", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "DRJIT_LIBLLVM_PATH" in err and "nolib.so" in err and listing(tmp_path) == []
+
+
+def test_export_into_the_folder_of_its_own_bench_file_is_refused(tmp_path, capsys):
+    site = tmp_path / "site"
+    site.mkdir()
+    bench = site / "bench.json"
+    bench.write_bytes((Path(__file__).parent.parent / "docs" / "figures" / "bench.json").read_bytes())
+    before = bench.read_bytes()
+    assert main(["explore", "--export", str(site), "--bench", str(bench)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--bench" in err and "bench.json" in err and "an input of this command" in err
+    assert bench.read_bytes() == before and listing(site) == ["bench.json"] and listing(tmp_path) == ["site"]

@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 
 from ..render.limits import FPS_RANGE, MAX_BENCHMARK_FRAMES, MAX_FRAMES, MAX_RENDER_N
-from ._common import UsageError, model_spec, number
+from ._common import UsageError, error_line, model_spec, number
+from ._inputs import GuardedOutputs, Inputs, scene_inputs
 from ._outputs import Outputs
 
 DEFAULT_OUTPUT = "cubicbrdf-render.png"
@@ -253,7 +254,10 @@ def _cmd_render(args: argparse.Namespace) -> int:
     metrics_path = Path(args.metrics) if args.metrics else None
     if metrics_path is not None and metrics_path.suffix.lower() != ".json":
         raise UsageError(f"cubicbrdf render: --metrics {str(metrics_path)!r} must end in .json")
-    with Outputs("cubicbrdf render") as out:
+    inputs = Inputs("cubicbrdf render")  # no output may replace the scene, its meshes or its exponent maps
+    for path, what in scene_inputs(args.scene) if args.scene is not None else ():
+        inputs.add(path, what)
+    with GuardedOutputs("cubicbrdf render", inputs) as out:
         return _render_into(out, args, main_job, models, width, height, frames, output, float_out, metrics_path)
 
 
@@ -278,15 +282,35 @@ def _check_physical_options(args: argparse.Namespace) -> None:
     if args.benchmark is not None:
         raise UsageError("cubicbrdf render: --benchmark times the rasteriser; it does not go with --backend mitsuba")
     try:
-        import mitsuba  # noqa: F401
+        import mitsuba
     except ImportError:
         raise UsageError("cubicbrdf render: --backend mitsuba needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from None
+    # The command's stderr holds its own lines only: errors reach it as exceptions (one line), and Mitsuba's
+    # warnings, its coloured Ctrl-C notice among them (logged from its own SIGINT handler), stay out.
+    mitsuba.set_log_level(mitsuba.LogLevel.Error)
     # Dr.Jit's LLVM backend (llvm_ad_rgb) needs a libLLVM it can use; Debian 12's libllvm19. The CLI,
     # not the library, points the process at it, unless the user already has.
     from ..integrations.mitsuba import LIBLLVM_HINT
 
     if os.path.exists(LIBLLVM_HINT):
         os.environ.setdefault("DRJIT_LIBLLVM_PATH", LIBLLVM_HINT)
+    named = os.environ.get("DRJIT_LIBLLVM_PATH")
+    if (args.mitsuba_variant or "llvm_ad_rgb").startswith("llvm") and named and not os.path.isfile(named):
+        # Dr.Jit would print its own lines about it and fail half-way; an LLVM it cannot use aborts the process
+        raise UsageError(f"cubicbrdf render: --mitsuba-variant llvm_ad_rgb: DRJIT_LIBLLVM_PATH {named!r} names no "
+                         "file (unset it, point it at a libLLVM Dr.Jit can use, or use --mitsuba-variant scalar_rgb)")
+
+
+def _check_physical_exponents(scene, args: argparse.Namespace) -> None:
+    """Physical shading needs each lobe's c_n (Mitsuba also its sampling table): the exponents they take, up front."""
+    from ..render.mitsuba import ObjectValueError, check_scene
+
+    try:
+        check_scene(scene, sampling=args.backend == "mitsuba")
+    except ObjectValueError as exc:
+        by_n = args.n is not None and not scene.objects[exc.index].mapped
+        where = f"--n {args.n:g}" if by_n else f"--scene {args.scene or 'default'!r}"
+        raise UsageError(f"cubicbrdf render: {where}: physical shading: {exc}") from None
 
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
@@ -323,6 +347,9 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
         scene = replace(scene, shading=shading)
     check_render_exponents(scene.with_overrides(None, args.n),
                            None if args.scene is None else f"cubicbrdf render: --scene {args.scene!r}")
+    if shading == "physical":
+        for spec in shown:  # each model the scene is rendered with (exact, the reference, has a closed form)
+            _check_physical_exponents(scene_for_model(scene, spec, args.n), args)
     tonemap = args.tonemap if args.tonemap is not None else scene.tonemap
     exposure = args.exposure if args.exposure is not None else scene.exposure
     if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices
@@ -413,13 +440,13 @@ def _run(args: argparse.Namespace) -> int:
     try:
         return _cmd_render(args)
     except _NoGL as exc:
-        _err(str(exc))
+        print(error_line("render", exc), file=sys.stderr)
         return 1
     except GLUnavailableError as exc:  # pragma: no cover - _open_backend handles it
-        _err(f"no OpenGL: {exc}")
+        print(error_line("render", f"no OpenGL: {exc}"), file=sys.stderr)
         return 1
     except (FileNotFoundError, MeshFileError) as exc:
-        _err(f"error: {exc}")
+        print(error_line("render", exc), file=sys.stderr)
         return 2
 
 
