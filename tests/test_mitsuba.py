@@ -241,8 +241,6 @@ def test_a_texture_of_n_below_one_is_an_error_not_clamped(llvm, rng):
 
 
 def cubicbrdf_brdf_at_normal(n):
-    import cubicbrdf
-
     return cubicbrdf.brdf([0, 0, 1], [0, 0, 1], [0, 0, 1], n)[0]  # eval's cosine is 1 here
 
 
