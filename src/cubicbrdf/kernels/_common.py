@@ -1,23 +1,28 @@
-"""What every compiled kernel shares: jit options, clamp, coefficient access and the launcher.
+"""What every compiled kernel shares: jit options, clamp, coefficient access and the launchers.
 
-A kernel is one ``@njit`` function ``kernel(x, out, serial, *coefficients)``
-over flat arrays. Each coefficient is either a scalar (the fast path: a
-scalar n) or an array as long as ``x`` (an array n, broadcast on the host);
-:func:`at` reads either, so one definition serves both and numba compiles
-each combination only when it is first used. ``serial`` picks a plain loop
-for small inputs, where waking the thread pool would cost more than it saves.
+A kernel is a :class:`~cubicbrdf.kernels._loops.Loops` pair made by
+:mod:`cubicbrdf.kernels._loops` from a model's scalar piece:
+``loop(x, out, *coefficients)`` over flat arrays, serial or threaded. Each
+coefficient is either a scalar (the fast path: a scalar n) or an array as
+long as ``x`` (an array n, broadcast on the host); :func:`at` reads either,
+so one definition serves both and numba compiles each combination only when
+it is first used. :func:`launch` runs the serial loop for small inputs,
+where waking the thread pool would cost more than it saves.
 
-An array n takes :func:`launch_elements` instead, where the kernel
-``element_kernel(x, n, out, serial, *uniforms)`` computes the coefficients
-of each element in its loop (:mod:`cubicbrdf.kernels._from_n`).
+An array n takes :func:`launch_elements` instead, with loops
+``loop(x, n, out, *uniforms)`` that compute the coefficients of each element
+(:func:`~cubicbrdf.kernels._loops.element_loops`, :mod:`cubicbrdf.kernels._from_n`).
+Both launchers also accept a single ``@njit`` function that takes the choice
+as an argument, ``kernel(x, out, serial, *coefficients)`` (or
+``kernel(x, n, out, serial, *uniforms)``), as kernels written before the
+factory (outside models) do.
 
-numba's disk cache is keyed on the source file of each kernel only: after
-editing this file, ``_from_n.py`` or the constants it reads from
+numba's disk cache is keyed on the source file of each loop's piece: after
+editing this file, ``_loops.py``, ``_from_n.py`` or the constants it reads from
 :mod:`cubicbrdf.coefficients` (or ``cubic.py`` / ``tail.py``, whose pieces
 ``combined.py`` inlines) delete ``kernels/__pycache__`` so that no stale machine code is
 reused. CI starts from a clean tree and so always compiles afresh.
 """
-
 from __future__ import annotations
 
 import os
@@ -135,7 +140,7 @@ def launch(
         cs = [_broadcast_flat(cast(c, dtype), shape) for cast, c in zip(casts, coefficients)]
     if out.size:
         serial = out.size < parallel_min or os.getpid() != _PID
-        call_kernel(kernel, xs, out.reshape(-1), serial, *cs, *consts, parallel=not serial)
+        run_loops(kernel, serial, (xs, out.reshape(-1)), (*cs, *consts))
     return out
 
 
@@ -147,7 +152,7 @@ def launch_elements(
     parallel_min: int = PARALLEL_MIN_SIZE,
     exact_uniforms: Sequence[float] = (),
 ) -> np.ndarray:
-    """Run ``element_kernel(x, n, out, serial, *exact_uniforms, *uniforms)`` over ``broadcast(x, n)``: an array ``n``.
+    """Run per-element loops ``loop(x, n, out, *exact_uniforms, *uniforms)`` over ``broadcast(x, n)``: an array ``n``.
 
     The kernel computes each element's coefficients from its own n inside
     the loop, so nothing here passes over the data but the broadcast (a copy
@@ -170,12 +175,24 @@ def launch_elements(
         if dtype == np.float32:
             n_flat = _flat(n)
             n32 = np.empty(n_flat.shape, np.float32)
-            narrow_serial = n32.size < PARALLEL_MIN_SIZE or forked
-            call_kernel(narrow_kernel, n_flat, n32, narrow_serial, parallel=not narrow_serial)
+            run_loops(narrow_kernel, n32.size < PARALLEL_MIN_SIZE or forked, (n_flat, n32), ())
             n = n32.reshape(n.shape)
-        call_kernel(kernel, _broadcast_flat(x, shape), _broadcast_flat(n, shape), out.reshape(-1), serial,
-                    *(float(u) for u in exact_uniforms), *consts, parallel=not serial)
+        run_loops(kernel, serial, (_broadcast_flat(x, shape), _broadcast_flat(n, shape), out.reshape(-1)),
+                  (*(float(u) for u in exact_uniforms), *consts))
     return out
+
+
+def run_loops(kernel: Any, serial: bool, arrays: tuple[Any, ...], scalars: tuple[Any, ...]) -> None:
+    """Call ``kernel``'s serial or threaded loop on ``(*arrays, *scalars)``.
+
+    ``kernel`` is a :class:`~cubicbrdf.kernels._loops.Loops` pair, or one
+    function ``kernel(*arrays, serial, *scalars)`` holding both loops.
+    """
+    loops = getattr(kernel, "serial", None), getattr(kernel, "parallel", None)
+    if None not in loops:
+        call_kernel(loops[0] if serial else loops[1], *arrays, *scalars, parallel=not serial)
+    else:
+        call_kernel(kernel, *arrays, serial, *scalars, parallel=not serial)
 
 
 _cache_state = {"warned": False}
@@ -201,7 +218,7 @@ _LAUNCH_LOCK = threading.Lock()
 def call_kernel(kernel: Callable[..., None], *args: Any, parallel: bool = True) -> None:
     """Call a cached kernel; a corrupt or unreadable disk cache recompiles it instead of failing.
 
-    ``parallel``: whether this call takes the kernel's threaded loop; such
+    ``parallel``: whether this call runs a threaded loop; such
     calls are serialised across Python threads (:data:`_LAUNCH_LOCK`).
 
     numba loads a kernel's machine code from its disk cache on the first call

@@ -37,10 +37,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange, types
+from numba import njit, types
 from numba.extending import overload
 
 from ..coefficients import FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
+
+from ._loops import map_loops
 
 _LN2 = math.log(2.0)
 _INV_LN2 = 1.0 / _LN2
@@ -79,20 +81,16 @@ def _cast(v, like):
     return lambda v, like: _sat(v, _F64_MAX)
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
-def narrow_kernel(n, out, serial):
-    """``out = float32(n)``, saturating at float32's largest value (the host's to_dtype), in one pass.
+@njit(inline="always")
+def narrow(n):
+    """float32(n), saturating at float32's largest value (the host's to_dtype)."""
+    return np.float32(_sat(n, _F32_MAX))
 
-    float32 kernels read their n in float32: mixed with float64 loads, LLVM
-    vectorises the per-element loops at half width (measured: 4.5 ms instead
-    of 2.0 ms for the combined lobe on 2^20 values; this pass costs 0.4 ms).
-    """
-    if serial:
-        for i in range(n.size):
-            out[i] = np.float32(_sat(n[i], _F32_MAX))
-    else:
-        for i in prange(n.size):
-            out[i] = np.float32(_sat(n[i], _F32_MAX))
+
+# float32 kernels read their n in float32 (this pass, ``out = narrow(n)``): mixed with float64 loads,
+# LLVM vectorises the per-element loops at half width (measured: 4.5 ms instead of 2.0 ms for the
+# combined lobe on 2^20 values; this pass costs 0.4 ms).
+narrow_kernel = map_loops(narrow)
 
 
 # ---------------------------------------------------------------- float32: the in-shader forms

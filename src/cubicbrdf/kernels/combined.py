@@ -12,7 +12,7 @@ the same select where it can).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .._checks import to_dtype, to_dtype_as_written
 from ..coefficients import (
@@ -23,10 +23,11 @@ from ..coefficients import (
     tail_stable_coefficients,
 )
 from . import cubic, tail
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cubic as cubic_from_n
 from ._from_n import split as split_from_n
 from ._from_n import tail as tail_from_n
+from ._loops import element_loops, uniform_loops
 
 _cubic_stable = cubic.stable_piece
 _cubic_monomial = cubic.monomial_piece
@@ -51,44 +52,18 @@ def _monomial(x, q, a, b, c, A, B):
     return f if x >= q else g
 
 
-@njit(**JIT)
-def stable_kernel(x, out, serial, q, inv_s, h1, h2, alpha, beta):
-    if serial:
-        for i in range(x.size):
-            out[i] = _stable(clamp(x[i]), at(q, i), at(inv_s, i), at(h1, i), at(h2, i),
-                             at(alpha, i), at(beta, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _stable(clamp(x[i]), at(q, i), at(inv_s, i), at(h1, i), at(h2, i),
-                             at(alpha, i), at(beta, i))
+@njit(inline="always")
+def _stable_from_n(n, like):
+    """(q, inv_s, h1, h2, alpha, beta) of one element's n."""
+    ni = type(like)(n)
+    inv_s, h1, h2 = cubic_from_n(ni)
+    alpha, beta = tail_from_n(ni)
+    return split_from_n(ni), inv_s, h1, h2, alpha, beta
 
 
-@njit(**JIT)
-def monomial_kernel(x, out, serial, q, a, b, c, A, B):
-    if serial:
-        for i in range(x.size):
-            out[i] = _monomial(clamp(x[i]), at(q, i), at(a, i), at(b, i), at(c, i), at(A, i), at(B, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _monomial(clamp(x[i]), at(q, i), at(a, i), at(b, i), at(c, i), at(A, i), at(B, i))
-
-
-@njit(**JIT)
-def stable_element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            ni = type(xi)(n[i])
-            inv_s, h1, h2 = cubic_from_n(ni)
-            alpha, beta = tail_from_n(ni)
-            out[i] = _stable(xi, split_from_n(ni), inv_s, h1, h2, alpha, beta)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            ni = type(xi)(n[i])
-            inv_s, h1, h2 = cubic_from_n(ni)
-            alpha, beta = tail_from_n(ni)
-            out[i] = _stable(xi, split_from_n(ni), inv_s, h1, h2, alpha, beta)
+stable_kernel = uniform_loops(_stable)
+monomial_kernel = uniform_loops(_monomial)
+stable_element_kernel = element_loops(_stable, _stable_from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:

@@ -9,12 +9,13 @@ A subtraction and three multiply-add pairs per value, no library call.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .._checks import to_dtype_as_written
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cubic as cubic_from_n
+from ._loops import element_loops, uniform_loops
 
 
 FLOAT32_FROM_N = True
@@ -35,38 +36,15 @@ def monomial_piece(x, a, b, c):
     return x * (c + x * (b + x * a))
 
 
-@njit(**JIT)
-def stable_kernel(x, out, serial, inv_s, h1, h2):
-    if serial:
-        for i in range(x.size):
-            out[i] = stable_piece(clamp(x[i]), at(inv_s, i), at(h1, i), at(h2, i))
-    else:
-        for i in prange(x.size):
-            out[i] = stable_piece(clamp(x[i]), at(inv_s, i), at(h1, i), at(h2, i))
+@njit(inline="always")
+def stable_from_n(n, like):
+    """The stable coefficients of one element's n (float32: in-shader forms; float64: closed forms)."""
+    return cubic_from_n(type(like)(n))
 
 
-@njit(**JIT)
-def monomial_kernel(x, out, serial, a, b, c):
-    if serial:
-        for i in range(x.size):
-            out[i] = monomial_piece(clamp(x[i]), at(a, i), at(b, i), at(c, i))
-    else:
-        for i in prange(x.size):
-            out[i] = monomial_piece(clamp(x[i]), at(a, i), at(b, i), at(c, i))
-
-
-@njit(**JIT)
-def stable_element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            inv_s, h1, h2 = cubic_from_n(type(xi)(n[i]))
-            out[i] = stable_piece(xi, inv_s, h1, h2)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            inv_s, h1, h2 = cubic_from_n(type(xi)(n[i]))
-            out[i] = stable_piece(xi, inv_s, h1, h2)
+stable_kernel = uniform_loops(stable_piece)
+monomial_kernel = uniform_loops(monomial_piece)
+stable_element_kernel = element_loops(stable_piece, stable_from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:

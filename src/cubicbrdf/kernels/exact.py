@@ -7,32 +7,26 @@ multiplies, which is what makes it the yardstick for the other lobes.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cast
+from ._loops import element_loops, uniform_loops
 
 
-@njit(**JIT)
-def kernel(x, out, serial, n):
-    if serial:
-        for i in range(x.size):
-            out[i] = clamp(x[i]) ** at(n, i)
-    else:
-        for i in prange(x.size):
-            out[i] = clamp(x[i]) ** at(n, i)
+@njit(inline="always")
+def _pow(x, n):
+    return x**n
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = xi ** cast(n[i], xi)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = xi ** cast(n[i], xi)
+@njit(inline="always")
+def _from_n(n, like):
+    """n in x's dtype (saturating, as on the host)."""
+    return (cast(n, like),)
+
+
+kernel = uniform_loops(_pow)
+element_kernel = element_loops(_pow, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

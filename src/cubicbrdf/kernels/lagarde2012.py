@@ -3,10 +3,11 @@ r"""Compiled spherical-Gaussian lobe :math:`e^{-n(1 - x)}` (see :mod:`cubicbrdf.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cast
+from ._loops import element_loops, uniform_loops
 
 
 @njit(inline="always")
@@ -14,26 +15,14 @@ def _sg(x, minus_n):
     return np.exp(minus_n * (type(x)(1) - x))
 
 
-@njit(**JIT)
-def kernel(x, out, serial, minus_n):
-    if serial:
-        for i in range(x.size):
-            out[i] = _sg(clamp(x[i]), at(minus_n, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _sg(clamp(x[i]), at(minus_n, i))
+@njit(inline="always")
+def _from_n(n, like):
+    """-n, cast as on the host."""
+    return (cast(-n, like),)
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = _sg(xi, cast(-n[i], xi))
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = _sg(xi, cast(-n[i], xi))
+kernel = uniform_loops(_sg)
+element_kernel = element_loops(_sg, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

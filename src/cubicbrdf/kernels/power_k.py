@@ -11,13 +11,14 @@ float32 conditioning, which is also what separates either from float64.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..lobes.power_k import DEFAULT_K, POW_MAX_K, power_k_coefficients
 import math
 
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cast
+from ._loops import element_loops, uniform_loops
 
 
 @njit(inline="always")
@@ -42,48 +43,16 @@ def _power_k_log(x, scale, k, half_pi):
     return zero if y >= half_pi else np.exp(k * np.log1p(-u))
 
 
-@njit(**JIT)
-def log_kernel(x, out, serial, scale, k, half_pi):
-    if serial:
-        for i in range(x.size):
-            out[i] = _power_k_log(clamp(x[i]), at(scale, i), k, half_pi)
-    else:
-        for i in prange(x.size):
-            out[i] = _power_k_log(clamp(x[i]), at(scale, i), k, half_pi)
+@njit(inline="always")
+def _from_n(n, like, k64):
+    """sqrt(n / k) in float64, then cast, as on the host."""
+    return (cast(math.sqrt(n / k64), like),)
 
 
-@njit(**JIT)
-def kernel(x, out, serial, scale, k, half_pi):
-    if serial:
-        for i in range(x.size):
-            out[i] = _power_k(clamp(x[i]), at(scale, i), k, half_pi)
-    else:
-        for i in prange(x.size):
-            out[i] = _power_k(clamp(x[i]), at(scale, i), k, half_pi)
-
-
-@njit(**JIT)
-def element_kernel(x, n, out, serial, k64, k, half_pi):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = _power_k(xi, cast(math.sqrt(n[i] / k64), xi), k, half_pi)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = _power_k(xi, cast(math.sqrt(n[i] / k64), xi), k, half_pi)
-
-
-@njit(**JIT)
-def log_element_kernel(x, n, out, serial, k64, k, half_pi):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = _power_k_log(xi, cast(math.sqrt(n[i] / k64), xi), k, half_pi)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = _power_k_log(xi, cast(math.sqrt(n[i] / k64), xi), k, half_pi)
+kernel = uniform_loops(_power_k)
+log_kernel = uniform_loops(_power_k_log)
+element_kernel = element_loops(_power_k, _from_n, uniforms=2)
+log_element_kernel = element_loops(_power_k_log, _from_n, uniforms=2)
 
 
 def _value(x: np.ndarray, n: np.ndarray, k: float = DEFAULT_K) -> np.ndarray:

@@ -9,11 +9,12 @@ loop vectorises like the tail's.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..coefficients import rational4_coefficients
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import rational4 as rational4_from_n
+from ._loops import element_loops, uniform_loops
 
 
 FLOAT32_FROM_N = True
@@ -27,28 +28,13 @@ def _rational4(x, inv_s, a, b, c):
     return x / (p * p)
 
 
-@njit(**JIT)
-def kernel(x, out, serial, inv_s, a, b, c):
-    if serial:
-        for i in range(x.size):
-            out[i] = _rational4(clamp(x[i]), at(inv_s, i), at(a, i), at(b, i), at(c, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _rational4(clamp(x[i]), at(inv_s, i), at(a, i), at(b, i), at(c, i))
+@njit(inline="always")
+def _from_n(n, like):
+    return rational4_from_n(type(like)(n))
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            inv_s, a, b, c = rational4_from_n(type(xi)(n[i]))
-            out[i] = _rational4(xi, inv_s, a, b, c)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            inv_s, a, b, c = rational4_from_n(type(xi)(n[i]))
-            out[i] = _rational4(xi, inv_s, a, b, c)
+kernel = uniform_loops(_rational4)
+element_kernel = element_loops(_rational4, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

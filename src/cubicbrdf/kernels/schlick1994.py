@@ -3,10 +3,11 @@ r"""Compiled Schlick lobe :math:`x / (1 + (n - 1)(1 - x))` (see :mod:`cubicbrdf.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cast
+from ._loops import element_loops, uniform_loops
 
 
 @njit(inline="always")
@@ -15,26 +16,14 @@ def _schlick(x, nm1):
     return x / (one + nm1 * (one - x))
 
 
-@njit(**JIT)
-def kernel(x, out, serial, nm1):
-    if serial:
-        for i in range(x.size):
-            out[i] = _schlick(clamp(x[i]), at(nm1, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _schlick(clamp(x[i]), at(nm1, i))
+@njit(inline="always")
+def _from_n(n, like):
+    """n - 1 in float64, then cast, as on the host."""
+    return (cast(n - 1.0, like),)
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = _schlick(xi, cast(n[i] - 1.0, xi))
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = _schlick(xi, cast(n[i] - 1.0, xi))
+kernel = uniform_loops(_schlick)
+element_kernel = element_loops(_schlick, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

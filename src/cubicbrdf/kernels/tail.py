@@ -10,12 +10,13 @@ model, so there is no zero check per element).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .._checks import to_dtype_as_written
 from ..coefficients import tail_coefficients, tail_stable_coefficients
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import tail as tail_from_n
+from ._loops import element_loops, uniform_loops
 
 
 FLOAT32_FROM_N = True
@@ -33,38 +34,15 @@ def monomial_piece(x, A, B):
     return x / (A - B * x)
 
 
-@njit(**JIT)
-def stable_kernel(x, out, serial, alpha, beta):
-    if serial:
-        for i in range(x.size):
-            out[i] = stable_piece(clamp(x[i]), at(alpha, i), at(beta, i))
-    else:
-        for i in prange(x.size):
-            out[i] = stable_piece(clamp(x[i]), at(alpha, i), at(beta, i))
+@njit(inline="always")
+def stable_from_n(n, like):
+    """The stable coefficients of one element's n (float32: in-shader forms; float64: closed forms)."""
+    return tail_from_n(type(like)(n))
 
 
-@njit(**JIT)
-def monomial_kernel(x, out, serial, A, B):
-    if serial:
-        for i in range(x.size):
-            out[i] = monomial_piece(clamp(x[i]), at(A, i), at(B, i))
-    else:
-        for i in prange(x.size):
-            out[i] = monomial_piece(clamp(x[i]), at(A, i), at(B, i))
-
-
-@njit(**JIT)
-def stable_element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            alpha, beta = tail_from_n(type(xi)(n[i]))
-            out[i] = stable_piece(xi, alpha, beta)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            alpha, beta = tail_from_n(type(xi)(n[i]))
-            out[i] = stable_piece(xi, alpha, beta)
+stable_kernel = uniform_loops(stable_piece)
+monomial_kernel = uniform_loops(monomial_piece)
+stable_element_kernel = element_loops(stable_piece, stable_from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:

@@ -1,0 +1,135 @@
+r"""The loops of every compiled kernel, written once and generated per scalar piece.
+
+A kernel module declares only scalar ``@njit(inline="always")`` pieces:
+
+- ``piece(x, c_1, ..., c_k)``: the lobe at one clamped cosine x, from its
+  coefficients and uniforms;
+- for an exponent per element, ``from_n(n, like, e_1, ...)``: the tuple of
+  the first coefficients of ``piece`` for one element's exponent n, in the
+  dtype of ``like`` (the clamped x), from float64 constants ``e_j``.
+
+and asks this module for its loops:
+
+.. math::
+
+    \text{uniform}:\quad out_i = piece(\mathrm{clamp}(x_i),\ c_1[i], \dots, c_k[i])
+
+    \text{per element}:\quad out_i = piece(\mathrm{clamp}(x_i),\ from\_n(n_i, x_i, e)_1, \dots,\ u_1, \dots)
+
+where a coefficient is a scalar (one n) or an array as long as x (an array n
+broadcast on the host; :func:`~cubicbrdf.kernels._common.at` reads either).
+Each factory returns a :class:`Loops` pair: one generated function compiled
+twice, with ``parallel=False`` (``prange`` is then ``range``: a plain loop
+for small inputs and fork children, which never touches the thread pool) and
+with ``parallel=True`` (numba's thread pool). numba compiles each of the two
+only when it is first called, so a process that only ever takes the serial
+loop never compiles the threaded one.
+
+The loops are generated as source text (numba compiles Python functions, and
+the coefficients of a piece are positional arguments: their count is the
+piece's). The text is compiled under the file name and first line of the
+piece, because numba keys its disk cache (``cache=True``) on the function's
+source file: editing a kernel module then invalidates the loops over its
+pieces, as it did when each module wrote its own loops, and each loop has its
+own cache entry, named after its piece. Loops are generated once per piece
+(:func:`functools.cache`).
+
+Examples
+--------
+>>> import numpy as np
+>>> from numba import njit
+>>> @njit(inline="always")
+... def halve(x, scale):
+...     return x * scale
+>>> double = uniform_loops(halve)
+>>> out = np.empty(3)
+>>> double.serial(np.array([-1.0, 0.25, 2.0]), out, 0.5)
+>>> out.tolist()
+[0.0, 0.125, 0.5]
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import inspect
+from typing import Any, Callable, NamedTuple
+
+from numba import njit, prange
+
+from ._common import JIT, at, clamp
+
+__all__ = ["Loops", "element_loops", "map_loops", "uniform_loops"]
+
+SERIAL_JIT = {**JIT, "parallel": False}
+"""The serial loop's options: JIT's, on one thread (``prange`` is ``range``)."""
+
+
+class Loops(NamedTuple):
+    """The two compiled loops over one piece: ``serial`` (one thread) and ``parallel`` (numba's pool)."""
+
+    serial: Any
+    parallel: Any
+
+
+def _arity(func: Any) -> int:
+    return len(inspect.signature(getattr(func, "py_func", func)).parameters)
+
+
+def _generate(name: str, params: list[str], body: list[str], where: Any, env: dict[str, Any]) -> Loops:
+    """Compile ``def name(params): for i in prange(x.size): body`` twice, under ``where``'s file and line."""
+    py = getattr(where, "py_func", where)
+    code = py.__code__
+    if not name.isidentifier():
+        raise ValueError(f"a kernel piece needs a plain module-level name, got {py.__qualname__!r}")
+    compiled = []
+    for mode, options in (("serial", SERIAL_JIT), ("parallel", JIT)):
+        fname = f"{name}__{mode}"
+        text = "\n".join([f"def {fname}({', '.join(params)}):", "    for i in prange(x.size):",
+                          *(f"        {line}" for line in body)])
+        tree = ast.parse(text)
+        ast.increment_lineno(tree, code.co_firstlineno - 1)
+        scope = {"prange": prange, "clamp": clamp, "at": at, **env}
+        exec(compile(tree, code.co_filename, "exec"), scope)  # noqa: S102  (text built here from identifiers)
+        func = scope[fname]
+        func.__module__ = py.__module__
+        compiled.append(njit(**options)(func))
+    return Loops(*compiled)
+
+
+@functools.cache
+def uniform_loops(piece: Callable[..., Any]) -> Loops:
+    """Loops ``loop(x, out, c_1, ..., c_k)`` with ``out[i] = piece(clamp(x[i]), at(c_1, i), ...)``.
+
+    ``k`` is the piece's number of arguments after x; each ``c_j`` is a
+    scalar or an array as long as ``x``.
+    """
+    cs = [f"c{j}" for j in range(1, _arity(piece))]
+    call = ", ".join(["clamp(x[i])", *(f"at({c}, i)" for c in cs)])
+    return _generate(piece.__name__, ["x", "out", *cs], [f"out[i] = piece({call})"], piece, {"piece": piece})
+
+
+@functools.cache
+def element_loops(piece: Callable[..., Any], from_n: Callable[..., Any], uniforms: int = 0) -> Loops:
+    """Loops ``loop(x, n, out, e_1, ..., u_1, ...)`` for an exponent per element.
+
+    ``xi = clamp(x[i]); c = from_n(n[i], xi, e_1, ...); out[i] = piece(xi, *c, u_1, ...)``.
+    ``from_n``'s arguments after ``(n, like)`` are the float64 constants
+    ``e_j``; the last ``uniforms`` arguments of ``piece`` are passed through
+    (constants in x's dtype), the others come from ``from_n``'s tuple.
+    """
+    es = [f"e{j}" for j in range(1, _arity(from_n) - 1)]
+    us = [f"u{j}" for j in range(1, uniforms + 1)]
+    got = _arity(piece) - 1 - uniforms
+    if got < 1:
+        raise ValueError(f"piece {piece.__name__} takes {_arity(piece) - 1} coefficients, not {uniforms} uniforms and more")
+    body = [f"xi = clamp(x[i])", f"c = from_n({', '.join(['n[i]', 'xi', *es])})",
+            f"out[i] = piece({', '.join(['xi', *(f'c[{j}]' for j in range(got)), *us])})"]
+    return _generate(f"{piece.__name__}_from_{from_n.__name__}", ["x", "n", "out", *es, *us], body, piece,
+                     {"piece": piece, "from_n": from_n})
+
+
+@functools.cache
+def map_loops(func: Callable[..., Any]) -> Loops:
+    """Loops ``loop(x, out)`` with ``out[i] = func(x[i])`` (no clamp): a conversion pass."""
+    return _generate(func.__name__, ["x", "out"], ["out[i] = func(x[i])"], func, {"func": func})
