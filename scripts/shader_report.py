@@ -13,7 +13,7 @@ import numpy as np
 
 from cubicbrdf import lobe
 from cubicbrdf.glsl import OPERATION_KINDS, SHADER_LOBES, operation_counts
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.render.context import create_context, describe_context
 
 N_VALUES = (1, 2, 5, 25, 100, 256, 1000)

@@ -186,7 +186,7 @@ def test_conventions_in_c_agree_with_numpy(tool, tmp_path):
 
 @pytest.mark.gl
 def test_conventions_on_the_gl_device_agree_with_numpy(gl):
-    from cubicbrdf.glsl.device import GLLobeEvaluator
+    from cubicbrdf.render.evaluator import GLLobeEvaluator
 
     body = "\n".join(f"    result[{i}] = {fn}(r);" for i, fn in enumerate(CONVENTION_FUNCTIONS.values()))
     fragment = ("#version 330 core\n" + glsl_source("conventions")

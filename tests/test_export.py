@@ -14,7 +14,7 @@ from cubicbrdf import lobe, shade, split_point
 from cubicbrdf.cli import main
 from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_lobe, shader_uniforms
 from cubicbrdf.glsl.brdf_explorer import BRDF_EXPLORER_MODELS, RESERVED_NAMES, brdf_file, parse_brdf
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.glsl.export import (
     EXPORT_FORMATS,
     ILLUMINATION_DIALECTS,

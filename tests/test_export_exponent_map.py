@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import cubicbrdf
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.glsl.export import export_source
 from cubicbrdf.lobes import registry
 

@@ -23,7 +23,7 @@ import pytest
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.coefficients import FROM_N_POLYNOMIALS
 from cubicbrdf.glsl import glsl_source, library_source, shader_lobe
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.glsl.export import EXPORT_FORMATS, export_source
 from cubicbrdf.glsl.in_shader import from_n_call, from_n_library, from_n_operation_counts, from_n_source
 from cubicbrdf.glsl.translate import to_dialect

@@ -11,7 +11,7 @@ import pytest
 
 import cubicbrdf
 from cubicbrdf.glsl import library_source, shader_lobe
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.glsl.in_shader import from_n_call, from_n_library
 
 FORMS = ("cubic", "tail", "combined")

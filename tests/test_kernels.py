@@ -21,7 +21,7 @@ import cubicbrdf
 from cubicbrdf import LOBE_METHODS, kernels, lobe, lobe_derivative, split_point
 
 from _support import model_forms, model_names, model_variants, variant_id, variant_params
-import numba  # noqa: F401  (a hard dependency: a broken numba must fail, not skip)
+import numba  # a hard dependency: a broken numba must fail, not skip
 from cubicbrdf.kernels import _common  # noqa: E402  (needs numba)
 
 # Every form of every registered model (presets such as power_k8 included): a new
@@ -313,13 +313,82 @@ def test_bad_arguments_give_the_numpy_backend_errors():
 # ---------------------------------------------------------------- coefficients are runtime values
 def test_one_compiled_kernel_serves_every_n():
     # The coefficients are arguments, not literals: new n values compile nothing.
-    kernel = kernels.load("combined").stable_kernel
+    kernel = kernels.load("combined").stable_kernel.serial  # 64 values: the serial loop
     x = np.linspace(0, 1, 64, dtype=np.float32)
     lobe(x, 3.0, backend="numba")
     before = len(kernel.signatures)
     for n in (1.0, 7.5, 25.0, 999.0):
         lobe(x, n, backend="numba")
     assert len(kernel.signatures) == before
+
+
+# ---------------------------------------------------------------- the loop factory
+def _kernel_modules():
+    from pathlib import Path
+
+    return sorted(p for p in Path(kernels.__file__).parent.glob("*.py") if p.stem not in ("_loops", "_common"))
+
+
+@pytest.mark.parametrize("path", _kernel_modules(), ids=lambda p: p.stem)
+def test_kernel_modules_write_no_loops(path):
+    # loops come from kernels/_loops.py: a kernel module declares scalar pieces only
+    import ast
+
+    tree = ast.parse(path.read_text())
+    loops = [f"line {node.lineno}" for node in ast.walk(tree) if isinstance(node, ast.For)]
+    assert not loops, f"{path.name} writes its own loop ({', '.join(loops)}); use kernels._loops"
+
+
+def test_the_factory_makes_one_serial_and_one_threaded_loop_per_piece():
+    from cubicbrdf.kernels import _loops, tail
+
+    loops = _loops.uniform_loops(tail.stable_piece)
+    assert loops is tail.stable_kernel  # generated once per piece
+    assert loops.serial.targetoptions["parallel"] is False and loops.parallel.targetoptions["parallel"] is True
+    # compiled under the piece's file (numba's disk cache follows that file), one cache entry each
+    assert loops.serial.py_func.__code__.co_filename == tail.stable_piece.py_func.__code__.co_filename
+    assert loops.serial.__name__ != loops.parallel.__name__
+    x = np.array([-1.0, 0.0, 0.3, 0.9, 1.0, 2.0, np.nan])
+    a, b = np.empty_like(x), np.empty_like(x)
+    loops.serial(x, a, 1.0, 3.0)
+    loops.parallel(x, b, np.ones_like(x), np.full_like(x, 3.0))  # scalar or per-element coefficients
+    want = np.clip(x, 0, 1) / (1.0 + 3.0 * (1 - np.clip(x, 0, 1)))
+    assert np.array_equal(a, want, equal_nan=True) and np.array_equal(b, want, equal_nan=True)
+
+
+@numba.njit(inline="always")
+def _affine_piece(x, scale, offset):
+    return x * scale + offset
+
+
+@numba.njit(inline="always")
+def _affine_from_n(n, like, factor):
+    return (n * factor,)
+
+
+def test_element_loops_pass_constants_and_uniforms_in_order():
+    from cubicbrdf.kernels import _loops
+
+    loops = _loops.element_loops(_affine_piece, _affine_from_n, uniforms=1)
+    x, n = np.array([0.5, 2.0]), np.array([2.0, 3.0])
+    out = np.empty(2)
+    loops.serial(x, n, out, 10.0, 100.0)  # e1 = 10 for from_n, u1 = 100 for the piece
+    assert out.tolist() == [0.5 * 20.0 + 100.0, 1.0 * 30.0 + 100.0]
+    with pytest.raises(ValueError, match="takes 2 coefficients, not 2 uniforms and more; got uniforms=2"):
+        _loops.element_loops(_affine_piece, _affine_from_n, uniforms=2)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("method, options", variant_params(lambda model: "monomial" in model_forms(model)))
+def test_monomial_forms_with_array_n_run_serial_and_threaded_alike(method, options, dtype, rng):
+    # the one cell of (model x form x dtype x scalar/array n x serial/threaded) the tests above leave:
+    # host coefficients broadcast per value, through the uniform loops
+    x = rng.uniform(-0.1, 1.1, (1 << 21) + 3).astype(dtype)
+    n = np.exp(rng.uniform(0, np.log(1e4), x.size))
+    big = lobe(x, n, method, backend="numba", **options)
+    small = np.concatenate([lobe(x[i:i + 8192], n[i:i + 8192], method, backend="numba", **options)
+                            for i in range(0, x.size, 8192)])
+    assert np.array_equal(big, small, equal_nan=True)
 
 
 # ---------------------------------------------------------------- the backend switch
@@ -343,14 +412,16 @@ def test_derivatives_run_on_numpy():
 @pytest.fixture
 def loads(monkeypatch):
     """Record every kernel module that the dispatcher loads."""
+    from cubicbrdf.lobes import _backends
+
     seen = []
-    real = kernels.load
+    real = _backends.load
 
     def spy(name):
         seen.append(name)
         return real(name)
 
-    monkeypatch.setattr(kernels, "load", spy)
+    monkeypatch.setattr(_backends, "load", spy)
     return seen
 
 

@@ -21,7 +21,7 @@ from cubicbrdf import lobe
 from cubicbrdf.coefficients import POLY8_POLYNOMIALS, poly8_coefficients
 from cubicbrdf.glsl import glsl_source, library_source
 from cubicbrdf.glsl.in_shader import from_n_library, from_n_source
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.lobes.poly8 import poly8_lobe, poly8_support
 
 ABS_GOAL = 1 / 255

@@ -182,7 +182,7 @@ def test_owned_context_through_the_one_factory(gl):
 
 @pytest.mark.gl
 def test_one_owner_of_gl_objects_and_nothing_leaks(gl):
-    from cubicbrdf.glsl.device import GLLobeEvaluator
+    from cubicbrdf.render.evaluator import GLLobeEvaluator
     from cubicbrdf.render.resources import GLResources
 
     with Renderer(gl, samples=4) as r:

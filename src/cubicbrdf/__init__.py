@@ -51,6 +51,7 @@ from .coefficients import (
 )
 from .conventions import exponent_from_roughness, roughness_from_exponent
 from .geometry import blinn_cosine, half_vector, mirror_direction, phong_cosine
+from . import kernels  # noqa: F401  (cubicbrdf.kernels.threads(...); numba is imported on first use)
 from .lobes import (
     LOBE_METHODS,
     RECOMMENDED_METHOD,

@@ -78,14 +78,11 @@ True
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 from collections.abc import Iterator
 from contextlib import contextmanager
 from types import ModuleType
-from typing import Any
 
-import numpy as np
+from ..lobes._backends import AUTO_MIN_SIZE, BACKENDS, DTYPES, _numba_state, available, load
 
 __all__ = [
     "AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "KernelCacheWarning", "LAYER_PRIORITY", "available", "load", "num_threads",
@@ -102,63 +99,6 @@ class KernelCacheWarning(UserWarning):
     Issued once per process. Results are unaffected; only the compilation
     time (~0.5 s per kernel) is paid again.
     """
-
-BACKENDS = ("auto", "numpy", "numba")
-"""Values of the ``backend=`` argument of :func:`cubicbrdf.lobe`."""
-
-DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
-"""Working dtypes the kernels are compiled for; others (float16, longdouble) use numpy."""
-
-AUTO_MIN_SIZE = 1 << 16
-"""Smallest output size (65536 values) for which ``backend="auto"`` uses the kernels.
-
-Measured on a 2-core Xeon VM, float32, n = 25, numba's disk cache warm:
-
-- Per call, once loaded, a kernel is never slower than the numpy backend
-  for the rational lobes (both pay ~30 us of argument checks and
-  coefficients; the kernel adds ~2 us): combined 32 vs 38 us at 1 value,
-  35 vs 80 us at 16384, 43 vs 219 us at 65536, 0.8-1.4 vs 23 ms at 2^22.
-  (One exception: exact x^n in float64, where numpy's SIMD pow is ~2x
-  faster than the C library's pow on one thread.)
-- Once per process, the first kernel costs ~0.35 s (importing numba 0.11 s,
-  starting its thread pool and loading the kernel from the cache 0.25 s),
-  every further one ~4 ms; a kernel not yet in the cache compiles in ~0.5 s.
-
-So the per-call crossover is ~1 value, and the threshold is set by the
-one-off cost instead: below 65536 values a call saves < 0.2 ms, so scripts
-that evaluate a few values never load numba; above it a few thousand calls,
-or a few frame-sized ones (2 Mpixel: ~15 ms saved each), repay the start.
-"""
-
-_numba_state: dict[str, Any] = {}
-
-
-def available() -> bool:
-    """Whether numba can be imported (checked without importing it).
-
-    Examples
-    --------
-    >>> available() in (True, False)
-    True
-    """
-    if "available" not in _numba_state:
-        _numba_state["available"] = importlib.util.find_spec("numba") is not None
-    return bool(_numba_state["available"])
-
-
-def load(name: str) -> ModuleType:
-    """Import the kernel module ``cubicbrdf.kernels.<name>``, or ``name`` itself when it is dotted or not ours.
-
-    (A model registered from outside names its own module.) Imports numba
-    on first use. Raises ImportError when numba is missing or broken;
-    :func:`available` then turns false, so ``backend="auto"`` falls back to numpy.
-    """
-    ours = importlib.util.find_spec(f"{__name__}.{name}") if "." not in name else None
-    try:
-        return importlib.import_module(f"{__name__}.{name}" if ours is not None else name)
-    except ImportError:
-        _numba_state["available"] = False
-        raise
 
 
 def _import_numba() -> ModuleType:

@@ -35,24 +35,9 @@ import numpy as np
 
 from .._checks import to_dtype
 
-from . import KernelCacheWarning, _import_numba
-
-_import_numba()  # first: it sets numba's threading-layer priority before any pool starts
-
-from numba import njit, types  # noqa: E402
-from numba.extending import overload  # noqa: E402
-
-# parallel: prange loops run on numba's thread pool (numba.set_num_threads
-# picks how many). error_model="numpy": a division needs no ZeroDivisionError
-# check per element, which is what lets LLVM vectorise the loops (with the
-# Python model the serial combined lobe ran 7x slower), and x/0 gives inf as
-# in numpy. cache: compiled code is kept on disk, so a new process only loads
-# it. No fastmath: the kernels round like the numpy backend, operation by
-# operation (no reassociation, no FMA contraction).
-# No nogil. Holding the GIL does not stop two Python threads from launching
-# parallel regions at once (which numba's workqueue layer answers by aborting
-# the process): call_kernel serialises the parallel launches itself.
-JIT = {"parallel": True, "cache": True, "error_model": "numpy"}
+from . import KernelCacheWarning
+from ._loops import JIT, at, clamp, map_loops  # noqa: F401  (JIT, at, clamp: for kernels written by hand)
+from ._from_n import narrow
 
 PARALLEL_MIN_SIZE = 1 << 21
 """Inputs shorter than this run the serial loop, for the lobes that cost ~0.3 ns a value.
@@ -69,26 +54,10 @@ lobes that call libm (exact, sg, power-k: 3-25 ns a value) pass lower ones.
 # runs the serial loops, which never touch the thread pool.
 _PID = os.getpid()
 
-
-@njit(inline="always")
-def clamp(x):
-    """x clamped to [0, 1] in its own dtype (-0.0 to +0.0); NaN fails both tests and stays NaN."""
-    zero = type(x)(0)
-    one = type(x)(1)
-    x = zero if x <= zero else x
-    return one if x > one else x
-
-
-def at(c, i):
-    """Coefficient ``c`` for element ``i``: ``c[i]`` for an array, ``c`` itself for a scalar."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-@overload(at, inline="always")
-def _at(c, i):
-    if isinstance(c, types.Array):
-        return lambda c, i: c[i]
-    return lambda c, i: c
+# float32 kernels read their n in float32 (this pass, ``out = narrow(n)``): mixed with float64 loads,
+# LLVM vectorises the per-element loops at half width (measured: 4.5 ms instead of 2.0 ms for the
+# combined lobe on 2^20 values; this pass costs 0.4 ms).
+_NARROW = map_loops(narrow)
 
 
 def _flat(a: np.ndarray) -> np.ndarray:
@@ -163,8 +132,6 @@ def launch_elements(
     the ``exact_uniforms`` passed as float64 (for coefficients the kernel
     derives in float64, as the host does).
     """
-    from ._from_n import narrow_kernel
-
     dtype = x.dtype
     shape = np.broadcast_shapes(x.shape, n.shape)
     out = np.empty(shape, dtype)
@@ -175,7 +142,7 @@ def launch_elements(
         if dtype == np.float32:
             n_flat = _flat(n)
             n32 = np.empty(n_flat.shape, np.float32)
-            run_loops(narrow_kernel, n32.size < PARALLEL_MIN_SIZE or forked, (n_flat, n32), ())
+            run_loops(_NARROW, n32.size < PARALLEL_MIN_SIZE or forked, (n_flat, n32), ())
             n = n32.reshape(n.shape)
         run_loops(kernel, serial, (_broadcast_flat(x, shape), _broadcast_flat(n, shape), out.reshape(-1)),
                   (*(float(u) for u in exact_uniforms), *consts))

@@ -42,8 +42,6 @@ from numba.extending import overload
 
 from ..coefficients import FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
 
-from ._loops import map_loops
-
 _LN2 = math.log(2.0)
 _INV_LN2 = 1.0 / _LN2
 _F32_MAX = float(np.finfo(np.float32).max)
@@ -85,12 +83,6 @@ def _cast(v, like):
 def narrow(n):
     """float32(n), saturating at float32's largest value (the host's to_dtype)."""
     return np.float32(_sat(n, _F32_MAX))
-
-
-# float32 kernels read their n in float32 (this pass, ``out = narrow(n)``): mixed with float64 loads,
-# LLVM vectorises the per-element loops at half width (measured: 4.5 ms instead of 2.0 ms for the
-# combined lobe on 2^20 values; this pass costs 0.4 ms).
-narrow_kernel = map_loops(narrow)
 
 
 # ---------------------------------------------------------------- float32: the in-shader forms

@@ -17,7 +17,7 @@ and asks this module for its loops:
     \text{per element}:\quad out_i = piece(\mathrm{clamp}(x_i),\ from\_n(n_i, x_i, e)_1, \dots,\ u_1, \dots)
 
 where a coefficient is a scalar (one n) or an array as long as x (an array n
-broadcast on the host; :func:`~cubicbrdf.kernels._common.at` reads either).
+broadcast on the host; :func:`at` reads either).
 Each factory returns a :class:`Loops` pair: one generated function compiled
 twice, with ``parallel=False`` (``prange`` is then ``range``: a plain loop
 for small inputs and fork children, which never touches the thread pool) and
@@ -55,14 +55,50 @@ import functools
 import inspect
 from typing import Any, Callable, NamedTuple
 
-from numba import njit, prange
+from . import _import_numba
 
-from ._common import JIT, at, clamp
+_import_numba()  # first: it sets numba's threading-layer priority before any pool starts
 
-__all__ = ["Loops", "element_loops", "map_loops", "uniform_loops"]
+from numba import njit, prange, types  # noqa: E402
+from numba.extending import overload  # noqa: E402
+
+__all__ = ["JIT", "Loops", "at", "clamp", "element_loops", "map_loops", "uniform_loops"]
+
+# parallel: prange loops run on numba's thread pool (numba.set_num_threads
+# picks how many). error_model="numpy": a division needs no ZeroDivisionError
+# check per element, which is what lets LLVM vectorise the loops (with the
+# Python model the serial combined lobe ran 7x slower), and x/0 gives inf as
+# in numpy. cache: compiled code is kept on disk, so a new process only loads
+# it. No fastmath: the kernels round like the numpy backend, operation by
+# operation (no reassociation, no FMA contraction).
+# No nogil. Holding the GIL does not stop two Python threads from launching
+# parallel regions at once (which numba's workqueue layer answers by aborting
+# the process): call_kernel serialises the parallel launches itself.
+JIT = {"parallel": True, "cache": True, "error_model": "numpy"}
 
 SERIAL_JIT = {**JIT, "parallel": False}
 """The serial loop's options: JIT's, on one thread (``prange`` is ``range``)."""
+
+
+@njit(inline="always")
+def clamp(x):
+    """x clamped to [0, 1] in its own dtype (-0.0 to +0.0); NaN fails both tests and stays NaN."""
+    zero = type(x)(0)
+    one = type(x)(1)
+    x = zero if x <= zero else x
+    return one if x > one else x
+
+
+def at(c, i):
+    """Coefficient ``c`` for element ``i``: ``c[i]`` for an array, ``c`` itself for a scalar."""
+    raise NotImplementedError("only callable from compiled code")
+
+
+@overload(at, inline="always")
+def _at(c, i):
+    if isinstance(c, types.Array):
+        return lambda c, i: c[i]
+    return lambda c, i: c
 
 
 class Loops(NamedTuple):
@@ -122,8 +158,9 @@ def element_loops(piece: Callable[..., Any], from_n: Callable[..., Any], uniform
     us = [f"u{j}" for j in range(1, uniforms + 1)]
     got = _arity(piece) - 1 - uniforms
     if got < 1:
-        raise ValueError(f"piece {piece.__name__} takes {_arity(piece) - 1} coefficients, not {uniforms} uniforms and more")
-    body = [f"xi = clamp(x[i])", f"c = from_n({', '.join(['n[i]', 'xi', *es])})",
+        raise ValueError(f"uniforms must leave piece {piece.__name__} a coefficient from from_n: it takes "
+                         f"{_arity(piece) - 1} coefficients, not {uniforms} uniforms and more; got uniforms={uniforms}")
+    body = ["xi = clamp(x[i])", f"c = from_n({', '.join(['n[i]', 'xi', *es])})",
             f"out[i] = piece({', '.join(['xi', *(f'c[{j}]' for j in range(got)), *us])})"]
     return _generate(f"{piece.__name__}_from_{from_n.__name__}", ["x", "n", "out", *es, *us], body, piece,
                      {"piece": piece, "from_n": from_n})

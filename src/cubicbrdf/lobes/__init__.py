@@ -34,7 +34,6 @@ from typing import Any
 
 import numpy as np
 
-from .. import kernels as _kernels  # light: imports numba only when a kernel is loaded
 from .._checks import (
     _real_array,
     as_cosine,
@@ -46,6 +45,7 @@ from .._checks import (
     prepare,
     zero_outside,
 )
+from . import _backends as _kernels  # the compiled backend, known by name: loaded on first use
 from ._forms import check_form
 from .model import (
     LobeModel,

@@ -1,7 +1,7 @@
 """The one owner of GL objects: every program, buffer, texture and framebuffer cubicbrdf makes.
 
 The renderer (:class:`cubicbrdf.render.gl.Renderer`), the lobe evaluator
-(:class:`cubicbrdf.glsl.device.GLLobeEvaluator`) and the GL benchmark
+(:class:`cubicbrdf.render.evaluator.GLLobeEvaluator`) and the GL benchmark
 (:func:`cubicbrdf.bench.bench_gl`) create their GL objects through a
 :class:`GLResources`, which remembers each one and releases them together
 (or one by one), unbinding first: moderngl re-binds the previous framebuffer
