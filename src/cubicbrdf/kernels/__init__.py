@@ -1,8 +1,10 @@
 r"""Compiled CPU kernels (numba), one module per lobe model, as in :mod:`cubicbrdf.lobes`.
 
-Each module holds, for its model (and each ``form`` where the model has
-one), a fused loop that clamps x to [0, 1] (NaN stays NaN) and evaluates
-the lobe in one pass, in the input's dtype (float32 or float64). For a
+Each module declares, for its model (and each ``form`` where the model has
+one), the lobe at one value as a scalar piece; :mod:`cubicbrdf.kernels._loops`
+makes from it the fused loops (one thread, and numba's thread pool) that clamp
+x to [0, 1] (NaN stays NaN) and evaluate the lobe in one pass, in the input's
+dtype (float32 or float64). For a
 scalar n the model's coefficients are computed once on the host, in
 float64, by :mod:`cubicbrdf.coefficients`, cast to the input dtype and
 passed to the kernel as runtime arguments: never per value and never as

@@ -37,15 +37,14 @@ own cache entry, named after its piece. Loops are generated once per piece
 Examples
 --------
 >>> import numpy as np
->>> from numba import njit
->>> @njit(inline="always")
-... def halve(x, scale):
-...     return x * scale
->>> double = uniform_loops(halve)
+>>> from cubicbrdf.kernels import tail
+>>> loops = uniform_loops(tail.stable_piece)  # x / (alpha + beta (1 - x)) at a clamped x
+>>> loops is tail.stable_kernel
+True
 >>> out = np.empty(3)
->>> double.serial(np.array([-1.0, 0.25, 2.0]), out, 0.5)
+>>> loops.serial(np.array([-1.0, 0.5, 2.0]), out, 1.0, 2.0)
 >>> out.tolist()
-[0.0, 0.125, 0.5]
+[0.0, 0.25, 1.0]
 """
 
 from __future__ import annotations
