@@ -379,7 +379,8 @@ def test_element_loops_pass_constants_and_uniforms_in_order():
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("method, options", variant_params(lambda model: "monomial" in model_forms(model)))
+@pytest.mark.parametrize("method, options", [pytest.param(m, o, id=variant_id(m, o)) for m, o in model_variants()
+                                             if o.get("form") == "monomial"])
 def test_monomial_forms_with_array_n_run_serial_and_threaded_alike(method, options, dtype, rng):
     # the one cell of (model x form x dtype x scalar/array n x serial/threaded) the tests above leave:
     # host coefficients broadcast per value, through the uniform loops
