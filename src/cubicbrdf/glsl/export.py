@@ -16,7 +16,7 @@ format              output
 ``javascript``      an ES module: the lobes, their from_n and ``MODELS`` in JavaScript (:mod:`.javascript`)
 ``threejs``         an ES module patching three.js's ``MeshPhongMaterial`` (:mod:`cubicbrdf.explorer.threejs`)
 ``wgsl``            WGSL (WebGPU) function library, translated from the GLSL (:mod:`.wgsl_export`)
-``threejs-webgpu``  an ES module for three.js's ``MeshPhongNodeMaterial`` (WebGPURenderer; :mod:`cubicbrdf.explorer.threejs_webgpu`)
+``threejs-webgpu``  an ES module for three.js's ``MeshPhongNodeMaterial`` (WebGPURenderer; :mod:`cubicbrdf.glsl.threejs_webgpu`)
 ==================  ==========================================================
 
 With ``shader=True`` (glsl, glsl-es, hlsl) the output is a complete fragment
@@ -31,12 +31,11 @@ from __future__ import annotations
 import json
 from importlib import resources
 from string import Template
-import numpy as np
 
 from .._checks import check_choice, normalise_name
-from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
 from ..lobes import model_key, models_tagged, parse_model_name, resolve_model
-from . import SHADER_LOBES, glsl_source, library_source, shader_lobe, struct_piece
+from . import SHADER_LOBES, glsl_source, shader_lobe
+from .library import _TABLE_FIELDS, TABLE_N_MAX, _header, _keys, _library, table_source
 from .translate import to_dialect
 
 __all__ = ["EXPORT_FORMATS", "FORM_FORMATS", "ILLUMINATION_DIALECTS", "TABLE_N_MAX", "export_source", "illumination_source",
@@ -48,89 +47,6 @@ FORM_FORMATS = ("glsl", "glsl-es", "hlsl", "c", "cuda")
 """Formats that export one form of a model (``combined:monomial``) on its own; the others name models only."""
 ILLUMINATION_DIALECTS = ("glsl", "glsl-es", "hlsl")
 """Dialects of :func:`illumination_source` (vector code: there is no C translation)."""
-TABLE_N_MAX = 256
-_TABLE_FIELDS = {SHADER_LOBES[k].struct: SHADER_LOBES[k].fields for k in models_tagged("paper")}
-"""The tabulated structs and their fields (the stable pieces' own)."""
-
-
-def _keys(model: str) -> list[str]:
-    """SHADER_LOBES keys for a model name, or all of them for ``"all"``."""
-    if normalise_name(model, "model") == "all":
-        return list(SHADER_LOBES)
-    key = shader_lobe(model).key
-    forms = [k for k in SHADER_LOBES if k.startswith(f"{key}:")]
-    return [key, *forms]
-
-
-def _float32_literal(value: float) -> str:
-    text = repr(float(np.float32(value)))  # shortest text that round-trips the float32
-    return text if ("." in text or "e" in text) else text + ".0"
-
-
-def table_source(dialect: str, structs: tuple[str, ...] = tuple(_TABLE_FIELDS), n_max: int = TABLE_N_MAX) -> str:
-    """Constant coefficient arrays for integer n in [1, n_max] and lookups ``cubicbrdf_<piece>_table(int n)``.
-
-    n outside the table is clamped to [1, n_max] (documented in docs/shaders.md).
-    """
-    n = np.arange(1, n_max + 1, dtype=np.float64)
-    columns = {**cubic_stable_coefficients(n)._asdict(), **tail_stable_coefficients(n)._asdict()}
-    needed = [f for f in ("inv_s", "h1", "h2", "alpha", "beta") if any(f in _TABLE_FIELDS[s] for s in structs)]
-    lines = [f"// cubicbrdf coefficient table, n = 1 .. {n_max} (float32 of the float64 closed forms)"]
-    for field in needed:
-        values = ", ".join(_float32_literal(v) for v in columns[field])
-        name = f"CUBICBRDF_TABLE_{field.upper()}"
-        if dialect in ("glsl", "glsl-es"):
-            lines.append(f"const float {name}[{n_max}] = float[{n_max}]({values});")
-        else:
-            values = values if dialect == "hlsl" else to_dialect(values, "c")
-            lines.append(f"static const float {name}[{n_max}] = {{{values}}};")
-    for struct in structs:
-        piece = struct_piece(struct)
-        body = "\n".join(f"    c.{f} = CUBICBRDF_TABLE_{f.upper()}[i];" for f in _TABLE_FIELDS[struct])
-        lines.append(
-            f"\n{struct} cubicbrdf_{piece}_table(int n) {{\n"
-            f"    int i = n < 1 ? 0 : (n > {n_max} ? {n_max - 1} : n - 1);\n"
-            f"    {struct} c;\n{body}\n    return c;\n}}"
-        )
-    return to_dialect("\n".join(lines), dialect) if dialect == "c" else "\n".join(lines)
-
-
-def _from_n_for(keys: list[str], forms: bool = False) -> str:
-    """The in-shader coefficient functions (``from_n``) of the stable forms among ``keys`` (of every form
-    with ``forms``: a mapped example shader of ``combined:monomial``), with what they call."""
-    from .in_shader import from_n_call, from_n_library
-
-    def has_from_n(key: str) -> bool:
-        model, options = resolve_model(key)
-        return bool(model.shaders[options.get("form", "")].from_n)
-
-    methods = [key for key in keys if (forms or ":" not in key) and has_from_n(key)]
-    return from_n_library([from_n_call(m) for m in methods])
-
-
-def _library(keys: list[str], dialect: str, table: bool, forms: bool = False) -> str:
-    parts = [to_dialect(library_source(keys), dialect)]
-    from_n = _from_n_for(keys, forms)
-    if from_n:  # per-pixel exponents (gloss maps): coefficients computed in the shader from n
-        parts.append(to_dialect(from_n, dialect))
-    # n from a roughness or gloss map's value (cubicbrdf.conventions), for the from_n functions
-    parts.append(to_dialect(glsl_source("conventions"), dialect))
-    if table:
-        structs = tuple(s for s in _TABLE_FIELDS if any(SHADER_LOBES[k].struct == s for k in keys))
-        if structs:
-            parts.append(table_source(dialect, structs))
-    return "\n".join(parts)
-
-
-def _header(dialect: str, keys: list[str]) -> str:
-    names = ", ".join(keys)
-    lead = "//" if dialect != "c" else "/*"
-    tail = "" if dialect != "c" else " */"
-    return (
-        f"{lead} cubicbrdf lobe library ({dialect}): {names}.{tail}\n"
-        f"{lead} Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43, and peers.{tail}\n"
-        f"{lead} Generated by `cubicbrdf export`; coefficients: cubicbrdf.glsl.shader_uniforms().{tail}\n"
-    )
 
 
 def _c_header(body: str, keys: list[str]) -> str:
@@ -325,7 +241,7 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
     if fmt == "threejs-webgpu":  # an ES module of TSL functions over the wgsl and glsl-es exports
         if table:
             raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")
-        from ..explorer.threejs_webgpu import threejs_webgpu_module
+        from .threejs_webgpu import threejs_webgpu_module
 
         return threejs_webgpu_module(model)
     if fmt in ("javascript", "threejs"):  # ES modules: coefficients from n, in JavaScript or in the shader
@@ -335,18 +251,18 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
             from .javascript import javascript_module
 
             return javascript_module(model)
-        from ..explorer.threejs import threejs_module
+        from .threejs import threejs_module
 
         return threejs_module(model)
     if fmt == "wgsl":
         if table:
             raise ValueError("format 'wgsl' has no coefficient table: coefficients come from the host "
                              "(shader_uniforms) or from n in the shader (from_n); leave out --table (table=True)")
-        from .wgsl_export import wgsl_library, wgsl_shader
+        from .wgsl_export import wgsl_library_export, wgsl_shader
 
         if shader:
             return wgsl_shader(model, cosine, exponent_map)
-        return _header(fmt, _keys(model)) + wgsl_library(_keys(model)) + "\n"
+        return wgsl_library_export(model)
     if table and not is_all and not any(SHADER_LOBES[k].struct in _TABLE_FIELDS for k in _keys(model)):
         tabulated = ", ".join(models_tagged("paper"))
         raise ValueError(f"model {model!r} has no coefficient table (tabulated: {tabulated}); "

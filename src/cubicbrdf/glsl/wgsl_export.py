@@ -23,16 +23,15 @@ from string import Template
 
 from ..lobes import get_model
 from . import glsl_source, library_source, shader_lobe
+from .library import _from_n_for, _header, _keys
 from .wgsl import to_wgsl
 
-__all__ = ["wgsl_library", "wgsl_shader"]
+__all__ = ["wgsl_library", "wgsl_library_export", "wgsl_shader"]
 
 
 def _glsl_library(keys: list[str]) -> str:
     """The GLSL the WGSL library is translated from: lobes, their from_n, the conventions (one text:
     from_n calls the lobes' structs, combined the pieces' functions)."""
-    from .export import _from_n_for
-
     parts = [library_source(keys)]
     from_n = _from_n_for(keys)
     if from_n:
@@ -54,6 +53,18 @@ def wgsl_library(keys: list[str]) -> str:
     True
     """
     return to_wgsl(_glsl_library(keys))
+
+
+def wgsl_library_export(model: str) -> str:
+    """The WGSL library that ``export_source(model, "wgsl")`` writes: its header, then :func:`wgsl_library`.
+
+    Examples
+    --------
+    >>> wgsl_library_export("combined").splitlines()[0]
+    '// cubicbrdf lobe library (wgsl): combined, combined:monomial.'
+    """
+    keys = _keys(model)
+    return _header("wgsl", keys) + wgsl_library(keys) + "\n"
 
 
 def _lobe_inputs(model: str, exponent_map: str | None) -> dict[str, str]:

@@ -1,23 +1,28 @@
-"""What every compiled kernel shares: jit options, clamp, coefficient access and the launcher.
+"""What every compiled kernel shares: jit options, clamp, coefficient access and the launchers.
 
-A kernel is one ``@njit`` function ``kernel(x, out, serial, *coefficients)``
-over flat arrays. Each coefficient is either a scalar (the fast path: a
-scalar n) or an array as long as ``x`` (an array n, broadcast on the host);
-:func:`at` reads either, so one definition serves both and numba compiles
-each combination only when it is first used. ``serial`` picks a plain loop
-for small inputs, where waking the thread pool would cost more than it saves.
+A kernel is a :class:`~cubicbrdf.kernels._loops.Loops` pair made by
+:mod:`cubicbrdf.kernels._loops` from a model's scalar piece:
+``loop(x, out, *coefficients)`` over flat arrays, serial or threaded. Each
+coefficient is either a scalar (the fast path: a scalar n) or an array as
+long as ``x`` (an array n, broadcast on the host); :func:`at` reads either,
+so one definition serves both and numba compiles each combination only when
+it is first used. :func:`launch` runs the serial loop for small inputs,
+where waking the thread pool would cost more than it saves.
 
-An array n takes :func:`launch_elements` instead, where the kernel
-``element_kernel(x, n, out, serial, *uniforms)`` computes the coefficients
-of each element in its loop (:mod:`cubicbrdf.kernels._from_n`).
+An array n takes :func:`launch_elements` instead, with loops
+``loop(x, n, out, *uniforms)`` that compute the coefficients of each element
+(:func:`~cubicbrdf.kernels._loops.element_loops`, :mod:`cubicbrdf.kernels._from_n`).
+Both launchers also accept a single ``@njit`` function that takes the choice
+as an argument, ``kernel(x, out, serial, *coefficients)`` (or
+``kernel(x, n, out, serial, *uniforms)``), as kernels written before the
+factory (outside models) do.
 
-numba's disk cache is keyed on the source file of each kernel only: after
-editing this file, ``_from_n.py`` or the constants it reads from
+numba's disk cache is keyed on the source file of each loop's piece: after
+editing this file, ``_loops.py``, ``_from_n.py`` or the constants it reads from
 :mod:`cubicbrdf.coefficients` (or ``cubic.py`` / ``tail.py``, whose pieces
 ``combined.py`` inlines) delete ``kernels/__pycache__`` so that no stale machine code is
 reused. CI starts from a clean tree and so always compiles afresh.
 """
-
 from __future__ import annotations
 
 import os
@@ -30,24 +35,9 @@ import numpy as np
 
 from .._checks import to_dtype
 
-from . import KernelCacheWarning, _import_numba
-
-_import_numba()  # first: it sets numba's threading-layer priority before any pool starts
-
-from numba import njit, types  # noqa: E402
-from numba.extending import overload  # noqa: E402
-
-# parallel: prange loops run on numba's thread pool (numba.set_num_threads
-# picks how many). error_model="numpy": a division needs no ZeroDivisionError
-# check per element, which is what lets LLVM vectorise the loops (with the
-# Python model the serial combined lobe ran 7x slower), and x/0 gives inf as
-# in numpy. cache: compiled code is kept on disk, so a new process only loads
-# it. No fastmath: the kernels round like the numpy backend, operation by
-# operation (no reassociation, no FMA contraction).
-# No nogil. Holding the GIL does not stop two Python threads from launching
-# parallel regions at once (which numba's workqueue layer answers by aborting
-# the process): call_kernel serialises the parallel launches itself.
-JIT = {"parallel": True, "cache": True, "error_model": "numpy"}
+from . import KernelCacheWarning
+from ._loops import JIT, at, clamp, map_loops  # noqa: F401  (JIT, at, clamp: for kernels written by hand)
+from ._from_n import narrow
 
 PARALLEL_MIN_SIZE = 1 << 21
 """Inputs shorter than this run the serial loop, for the lobes that cost ~0.3 ns a value.
@@ -64,26 +54,10 @@ lobes that call libm (exact, sg, power-k: 3-25 ns a value) pass lower ones.
 # runs the serial loops, which never touch the thread pool.
 _PID = os.getpid()
 
-
-@njit(inline="always")
-def clamp(x):
-    """x clamped to [0, 1] in its own dtype (-0.0 to +0.0); NaN fails both tests and stays NaN."""
-    zero = type(x)(0)
-    one = type(x)(1)
-    x = zero if x <= zero else x
-    return one if x > one else x
-
-
-def at(c, i):
-    """Coefficient ``c`` for element ``i``: ``c[i]`` for an array, ``c`` itself for a scalar."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-@overload(at, inline="always")
-def _at(c, i):
-    if isinstance(c, types.Array):
-        return lambda c, i: c[i]
-    return lambda c, i: c
+# float32 kernels read their n in float32 (this pass, ``out = narrow(n)``): mixed with float64 loads,
+# LLVM vectorises the per-element loops at half width (measured: 4.5 ms instead of 2.0 ms for the
+# combined lobe on 2^20 values; this pass costs 0.4 ms).
+_NARROW = map_loops(narrow)
 
 
 def _flat(a: np.ndarray) -> np.ndarray:
@@ -135,7 +109,7 @@ def launch(
         cs = [_broadcast_flat(cast(c, dtype), shape) for cast, c in zip(casts, coefficients)]
     if out.size:
         serial = out.size < parallel_min or os.getpid() != _PID
-        call_kernel(kernel, xs, out.reshape(-1), serial, *cs, *consts, parallel=not serial)
+        run_loops(kernel, serial, (xs, out.reshape(-1)), (*cs, *consts))
     return out
 
 
@@ -147,7 +121,7 @@ def launch_elements(
     parallel_min: int = PARALLEL_MIN_SIZE,
     exact_uniforms: Sequence[float] = (),
 ) -> np.ndarray:
-    """Run ``element_kernel(x, n, out, serial, *exact_uniforms, *uniforms)`` over ``broadcast(x, n)``: an array ``n``.
+    """Run per-element loops ``loop(x, n, out, *exact_uniforms, *uniforms)`` over ``broadcast(x, n)``: an array ``n``.
 
     The kernel computes each element's coefficients from its own n inside
     the loop, so nothing here passes over the data but the broadcast (a copy
@@ -158,8 +132,6 @@ def launch_elements(
     the ``exact_uniforms`` passed as float64 (for coefficients the kernel
     derives in float64, as the host does).
     """
-    from ._from_n import narrow_kernel
-
     dtype = x.dtype
     shape = np.broadcast_shapes(x.shape, n.shape)
     out = np.empty(shape, dtype)
@@ -170,12 +142,24 @@ def launch_elements(
         if dtype == np.float32:
             n_flat = _flat(n)
             n32 = np.empty(n_flat.shape, np.float32)
-            narrow_serial = n32.size < PARALLEL_MIN_SIZE or forked
-            call_kernel(narrow_kernel, n_flat, n32, narrow_serial, parallel=not narrow_serial)
+            run_loops(_NARROW, n32.size < PARALLEL_MIN_SIZE or forked, (n_flat, n32), ())
             n = n32.reshape(n.shape)
-        call_kernel(kernel, _broadcast_flat(x, shape), _broadcast_flat(n, shape), out.reshape(-1), serial,
-                    *(float(u) for u in exact_uniforms), *consts, parallel=not serial)
+        run_loops(kernel, serial, (_broadcast_flat(x, shape), _broadcast_flat(n, shape), out.reshape(-1)),
+                  (*(float(u) for u in exact_uniforms), *consts))
     return out
+
+
+def run_loops(kernel: Any, serial: bool, arrays: tuple[Any, ...], scalars: tuple[Any, ...]) -> None:
+    """Call ``kernel``'s serial or threaded loop on ``(*arrays, *scalars)``.
+
+    ``kernel`` is a :class:`~cubicbrdf.kernels._loops.Loops` pair, or one
+    function ``kernel(*arrays, serial, *scalars)`` holding both loops.
+    """
+    loops = getattr(kernel, "serial", None), getattr(kernel, "parallel", None)
+    if None not in loops:
+        call_kernel(loops[0] if serial else loops[1], *arrays, *scalars, parallel=not serial)
+    else:
+        call_kernel(kernel, *arrays, serial, *scalars, parallel=not serial)
 
 
 _cache_state = {"warned": False}
@@ -201,7 +185,7 @@ _LAUNCH_LOCK = threading.Lock()
 def call_kernel(kernel: Callable[..., None], *args: Any, parallel: bool = True) -> None:
     """Call a cached kernel; a corrupt or unreadable disk cache recompiles it instead of failing.
 
-    ``parallel``: whether this call takes the kernel's threaded loop; such
+    ``parallel``: whether this call runs a threaded loop; such
     calls are serialised across Python threads (:data:`_LAUNCH_LOCK`).
 
     numba loads a kernel's machine code from its disk cache on the first call
