@@ -66,6 +66,18 @@ def mp_reference(method, x, n, k=4):
                    for poly in POLY8_POLYNOMIALS)
         t = (1 - x) / s
         return x * max(mpmath.mpf(0), 1 + a * t + b * t**2 + c * t**3) ** 8
+    if method == "exp2poly":
+        # x exp2(-(n - 1)/ln 2 * sum_j k_j u^j), u = 1 - x, k_j cubics in s from the fitted constants
+        # (their definition), the side chosen by n, evaluated here at 50 digits
+        from cubicbrdf.coefficients import EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT
+
+        _, s = mp_split(n)
+        polys = EXP2POLY_POLYNOMIALS[0 if n >= EXP2POLY_SPLIT else 1]
+        k = [sum(mpmath.mpf(p) * s**j for j, p in enumerate(poly)) for poly in polys]
+        u = 1 - x
+        return x * mpmath.power(2, -(n - 1) / mpmath.log(2) * sum(kj * u ** (j + 1) for j, kj in enumerate(k)))
+    if method == "phong_approx":
+        return mpmath.exp((n + mpmath.mpf("0.775")) * (x - 1))  # Karis 2014, Unreal's PhongApprox
     q, _ = mp_split(n)
     a, b, c, d = mp_paper_cubic(n)
     A, B = mp_paper_tail(n)
@@ -115,6 +127,16 @@ def np_reference(model, x, n):
         a, b, c = ((0.5 - s) * sum(p * s**j for j, p in enumerate(poly)) for poly in POLY8_POLYNOMIALS)
         t = (1 - x) / s
         return x * np.maximum(0.0, 1 + a * t + b * t**2 + c * t**3) ** 8
+    if model == "exp2poly":
+        from cubicbrdf.coefficients import EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT
+
+        s = -np.expm1(-np.log(2) / n)
+        polys = EXP2POLY_POLYNOMIALS[0 if n >= EXP2POLY_SPLIT else 1]
+        k = [sum(p * s**j for j, p in enumerate(poly)) for poly in polys]
+        u = 1 - x
+        return x * np.exp2(-(n - 1) / np.log(2) * sum(kj * u ** (j + 1) for j, kj in enumerate(k)))
+    if model == "phong_approx":
+        return np.exp((n + 0.775) * (x - 1))
     if model.startswith("power_k"):
         k = float(model[7:])
         y = math.sqrt(n / k) * np.arccos(x)

@@ -44,10 +44,13 @@ import numpy as np
 from ._checks import as_exponent
 
 __all__ = [
+    "EXP2POLY_POLYNOMIALS",
+    "EXP2POLY_SPLIT",
     "FROM_N_POLYNOMIALS",
     "POLY8_POLYNOMIALS",
     "RATIONAL4_POLYNOMIALS",
     "CubicMonomial",
+    "Exp2poly",
     "Poly8",
     "Rational4",
     "CubicStable",
@@ -55,6 +58,8 @@ __all__ = [
     "TailStable",
     "cubic_coefficients",
     "cubic_stable_coefficients",
+    "exp2poly_coefficients",
+    "exp2poly_k",
     "poly8_coefficients",
     "rational4_coefficients",
     "split_gap",
@@ -402,3 +407,109 @@ Each is :math:`\sum_j c_j u^j` (Horner's rule), minimax on [0, 1] (``scripts/fit
 errors with the constants rounded to float32. Every one of these functions is
 entire in u (s = -expm1(-u ln 2)), so a low degree reaches float32 accuracy
 for every n >= 1; the factor (1 - u) makes n = 1 exact (s = 1/2, H = 0)."""
+
+
+# ---------------------------------------------------------------- beyond the paper: exp2poly
+EXP2POLY_SPLIT = 2.5
+"""The exponent at which ``exp2poly`` changes sides: three coefficients from here up, four below."""
+
+EXP2POLY_POLYNOMIALS = (
+    (  # n >= 2.5: k1, k2, k3
+        (1.0, 0.0, 0.0, 0.0),
+        (0.5, 0.0, 0.0, 0.0),
+        (0.3333333333333333, 0.0, 0.0, 0.0),
+    ),
+    (  # n < 2.5: k1, k2, k3, k4
+        (1.0, 0.0, 0.0, 0.0),
+        (0.5, 0.0, 0.0, 0.0),
+        (0.3333333333333333, 0.0, 0.0, 0.0),
+        (0.25, 0.0, 0.0, 0.0),
+    ),
+)
+"""Constants of ``exp2poly``'s k_j, ``p_0 + p_1 s + p_2 s^2 + p_3 s^3`` (Horner's rule in s):
+``EXP2POLY_POLYNOMIALS[0]`` for n >= :data:`EXP2POLY_SPLIT` (k1, k2, k3),
+``EXP2POLY_POLYNOMIALS[1]`` below it (k1 .. k4).
+
+Fitted by ``scripts/fit_exp2poly.py``: minimax of the two goals (whole lobe
+1/255, epicentre relative 0.2 %) held to each exponent's own per-n optimum,
+with k1 + 2 k2 u + 3 k3 u^2 (+ 4 k4 u^3) > 0 on [0, 1] imposed (so the lobe
+rises with x). The Taylor series of x^(n-1) has k_j = 1/j. The error figures
+of the method are measured with these constants."""
+
+
+class Exp2poly(NamedTuple):
+    r"""Coefficients of :math:`x\,2^y`: for n >= 2.5 (``small`` = 0) :math:`y = u (c_0 + u (c_1 + u c_2))`,
+    :math:`u = 1 - x`; below (``small`` = 1) :math:`y = (x - 1)(c_0 + x (c_1 + x (c_2 + x c_3)))`."""
+
+    c0: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    c3: np.ndarray
+    small: np.ndarray
+
+
+def _horner(poly: tuple[float, ...], s: np.ndarray) -> np.ndarray:
+    acc = poly[-1]
+    for p in reversed(poly[:-1]):
+        acc = p + s * acc
+    return acc
+
+
+def exp2poly_k(n: Any) -> tuple[np.ndarray, ...]:
+    r"""The four :math:`k_j` of ``exp2poly`` at n, float64 (k4 = 0 where n >= :data:`EXP2POLY_SPLIT`).
+
+    .. math:: f(x) = x \exp_2\!\Big(-\frac{n - 1}{\ln 2} \sum_j k_j u^j\Big), \qquad u = 1 - x
+
+    Each :math:`k_j` is a cubic in the gap :math:`s = 1 - 0.5^{1/n}`
+    (:data:`EXP2POLY_POLYNOMIALS`), one set of constants on each side of the
+    split. In the variable :math:`t = u/s` this is
+    :math:`x \exp_2(-t P(t))` with
+    :math:`P(t) = \frac{(n - 1) s}{\ln 2}(k_1 + k_2 s t + k_3 s^2 t^2 + k_4 s^3 t^3)`.
+
+    Examples
+    --------
+    >>> [round(float(k), 4) for k in exp2poly_k(1e6)]  # the Taylor series' 1, 1/2, 1/3 as s -> 0
+    [1.0, 0.5, 0.3333, 0.0]
+    """
+    n = as_exponent(n)
+    s = -np.expm1(-_LN2 / n)
+    small = n < EXP2POLY_SPLIT
+    large_k = [_horner(p, s) for p in EXP2POLY_POLYNOMIALS[0]] + [np.zeros_like(s)]
+    small_k = [_horner(p, s) for p in EXP2POLY_POLYNOMIALS[1]]
+    return tuple(_scalar_or_array(np.where(small, b, a)) for a, b in zip(large_k, small_k))
+
+
+def exp2poly_coefficients(n: Any) -> Exp2poly:
+    r"""Coefficients of the ``exp2poly`` lobe :math:`x\,2^y` (the shader struct), float64.
+
+    With :math:`m = (n - 1)/\ln 2` and :math:`k_j` from :func:`exp2poly_k`:
+
+    - n >= 2.5: :math:`c_j = -m\,k_{j+1}` (j = 0, 1, 2), :math:`c_3 = 0`, ``small`` = 0;
+    - n < 2.5: the monomials in x of :math:`R(x) = m (k_1 + k_2 u + k_3 u^2 + k_4 u^3)`,
+      :math:`c_0 = m (k_1 + k_2 + k_3 + k_4)`, :math:`c_1 = -m (k_2 + 2k_3 + 3k_4)`,
+      :math:`c_2 = m (k_3 + 3k_4)`, :math:`c_3 = -m k_4`, ``small`` = 1,
+
+    so that :math:`y = -m \sum_j k_j u^j` on both sides. n = 1 gives m = 0, y = 0
+    and f = x exactly. Every c is negative on the large side (no overflow to
+    inf - inf: a saturated coefficient makes y -inf and f 0).
+
+    Examples
+    --------
+    >>> c = exp2poly_coefficients(1)
+    >>> [float(v) for v in c]
+    [0.0, 0.0, 0.0, 0.0, 1.0]
+    >>> c = exp2poly_coefficients(25)
+    >>> float(c.small), float(c.c3)
+    (0.0, 0.0)
+    """
+    n = as_exponent(n)
+    k1, k2, k3, k4 = (np.asarray(k) for k in exp2poly_k(n))
+    with _quiet():  # m ~ n / ln 2 overflows only for n > ~1e308
+        m = (n - 1.0) / _LN2
+        small = n < EXP2POLY_SPLIT
+        c0 = np.where(small, m * (k1 + k2 + k3 + k4), -m * k1)
+        c1 = np.where(small, -m * (k2 + 2.0 * k3 + 3.0 * k4), -m * k2)
+        c2 = np.where(small, m * (k3 + 3.0 * k4), -m * k3)
+        c3 = np.where(small, -m * k4, 0.0)
+    # "+ 0.0": the -0.0 of -m k at n = 1 becomes 0.0
+    return Exp2poly(*(_scalar_or_array(v + 0.0) for v in (c0, c1, c2, c3, small.astype(np.float64))))

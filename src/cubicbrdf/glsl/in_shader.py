@@ -17,7 +17,8 @@ import re
 from functools import cache
 from string import Template
 
-from ..coefficients import FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS
+from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
+                            RATIONAL4_POLYNOMIALS)
 from ..lobes import get_model
 from ..lobes.model import parse_model_name
 from . import glsl_source
@@ -37,6 +38,9 @@ def from_n_source() -> str:
                    for j, p in enumerate(poly)})
     values.update({f"p{name}{j}": repr(float(p)) for name, poly in zip("abc", POLY8_POLYNOMIALS)
                    for j, p in enumerate(poly)})
+    values.update({f"e{side}{i + 1}{j}": repr(float(p)) for side, polys in zip("ls", EXP2POLY_POLYNOMIALS)
+                   for i, poly in enumerate(polys) for j, p in enumerate(poly)})
+    values["esplit"] = repr(float(EXP2POLY_SPLIT))
     return Template(glsl_source("from_n")).substitute(values)
 
 

@@ -49,6 +49,7 @@ import numpy as np
 from .._checks import as_exponent
 from ..coefficients import cubic_stable_coefficients, split_gap
 from ..lobes import exact as _exact
+from ..lobes import karis2014 as _phong_approx
 from ..lobes import lagarde2012 as _sg
 from ..lobes import resolve_model
 from ..lobes import cubic as _cubic
@@ -81,9 +82,14 @@ def _sg_moment(n: np.ndarray, **_: Any) -> np.ndarray:
     return a / n - (a - n * np.exp(-n)) / (n * n)
 
 
+def _phong_approx_moment(n: np.ndarray, **_: Any) -> np.ndarray:
+    return _sg_moment(n + _phong_approx.PHONG_APPROX_OFFSET)  # the spherical Gaussian's, at n + 0.775
+
+
 _CLOSED_FORMS: dict[Callable[..., Any], Callable[..., np.ndarray]] = {
     _exact._value: _exact_moment,
     _sg._value: _sg_moment,
+    _phong_approx._value: _phong_approx_moment,
 }
 
 

@@ -1,0 +1,63 @@
+r"""Compiled ``exp2poly`` lobe (see :mod:`cubicbrdf.lobes.exp2poly`).
+
+.. math:: f(x) = x\,2^y, \quad y = u (c_0 + u (c_1 + u c_2)) \ (n \ge 2.5), \quad
+          y = (x - 1)(c_0 + x (c_1 + x (c_2 + x c_3))) \ (n < 2.5)
+
+Four FMA-class operations, one exp2 and one multiply per value; the side is
+chosen once per call for one n (two loops), per element for an array n.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..coefficients import exp2poly_coefficients
+from ._common import JIT, at, clamp, launch, launch_elements
+from ._from_n import exp2poly as exp2poly_from_n
+
+
+FLOAT32_FROM_N = True
+"""An array n in float32 gets its coefficients per element from the in-shader forms (kernels/_from_n.py)."""
+
+
+@njit(inline="always")
+def _exp2poly(x, c0, c1, c2, c3, small):
+    one = type(x)(1)
+    if small > type(x)(0.5):
+        r = c0 + x * (c1 + x * (c2 + x * c3))
+        y = (x - one) * r  # = x r - r with one rounding, as an FMA
+    else:
+        u = one - x
+        y = u * (c0 + u * (c1 + u * c2))
+    return x * np.exp2(y)
+
+
+@njit(**JIT)
+def kernel(x, out, serial, c0, c1, c2, c3, small):
+    if serial:
+        for i in range(x.size):
+            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i), at(small, i))
+    else:
+        for i in prange(x.size):
+            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i), at(small, i))
+
+
+@njit(**JIT)
+def element_kernel(x, n, out, serial):
+    if serial:
+        for i in range(x.size):
+            xi = clamp(x[i])
+            c0, c1, c2, c3, small = exp2poly_from_n(type(xi)(n[i]))
+            out[i] = _exp2poly(xi, c0, c1, c2, c3, small)
+    else:
+        for i in prange(x.size):
+            xi = clamp(x[i])
+            c0, c1, c2, c3, small = exp2poly_from_n(type(xi)(n[i]))
+            out[i] = _exp2poly(xi, c0, c1, c2, c3, small)
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    if n.ndim:  # an exponent per element: coefficients in the loop
+        return launch_elements(x, n, element_kernel, parallel_min=1 << 18)
+    return launch(x, n, kernel, exp2poly_coefficients(n), parallel_min=1 << 18)  # exp2: ~3 ns a value

@@ -1,0 +1,106 @@
+r"""Unreal Engine's mobile approximation of the Phong lobe (``PhongApprox``).
+
+.. math:: f(x) = e^{(n + 0.775)(x - 1)}
+
+Lagarde's spherical Gaussian :math:`e^{n(x - 1)}` (:mod:`.lagarde2012`) with
+the exponent raised by 0.775, which moves the Gaussian's width towards that of
+:math:`x^n` at moderate n. Unreal Engine 4's mobile renderer evaluates it as
+``exp2(c * RoL - c)`` with ``c = (n + 0.775) / ln 2`` (one MAD and one exp2),
+from its roughness through :math:`n = 0.5 / a^2 - 0.5`; here it is a lobe of n,
+like every other model. It is not x at n = 1 (it is :math:`e^{1.775 (x - 1)}`)
+and not 0 at x = 0.
+
+References
+----------
+B. Karis, "Physically based shading on mobile", Unreal Engine blog, 2014
+(``PhongApprox`` in Unreal Engine 4's mobile base-pass shader).
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .model import LobeModel, shader_spec
+
+__all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
+
+PHONG_APPROX_OFFSET = 0.775
+"""The 0.775 added to n in Unreal's ``PhongApprox`` (Karis 2014)."""
+
+
+def _rate(n: np.ndarray, dtype: np.dtype) -> np.ndarray:
+    return to_dtype(np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET, dtype)
+
+
+def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return np.exp(-_rate(n, x.dtype) * (1 - x))
+
+
+def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return _rate(n, x.dtype) * _value(x, n)
+
+
+@keeps_masks
+def phong_approx_lobe(x: Any, n: Any) -> Any:
+    r"""Unreal's mobile lobe :math:`f(x) = \exp((n + 0.775)(x - 1))` (Karis 2014).
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> round(float(phong_approx_lobe(0.9, 10)), 6)
+    0.340448
+    >>> round(float(phong_approx_lobe(1.0, 25)), 6)
+    1.0
+    """
+    x, n, scalar = prepare(x, n)
+    return finish(_value(x, n), scalar)
+
+
+@keeps_masks
+def phong_approx_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = (n + 0.775) \exp((n + 0.775)(x - 1))` of :func:`phong_approx_lobe`.
+
+    Examples
+    --------
+    >>> round(float(phong_approx_lobe_derivative(1.0, 10)), 6)
+    10.775
+    """
+    xa, n, scalar = prepare(x, n)
+    return finish(zero_outside(x, _derivative(xa, n)), scalar)
+
+
+class PhongApprox(NamedTuple):
+    """The shader struct of ``phong_approx``: k = (n + 0.775) / ln 2, for exp2(k (x - 1))."""
+
+    k: np.ndarray
+
+
+def phong_approx_coefficients(n: Any, **_: Any) -> PhongApprox:
+    """The host-side coefficient (float64)."""
+    return PhongApprox((np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET) / np.log(2.0))
+
+
+MODEL = LobeModel(
+    "phong_approx", _value, _derivative, "Unreal PhongApprox", "Karis 2014 (Unreal Engine 4 mobile)",
+    shaders={"": shader_spec("cubicbrdf_phong_approx", "CubicbrdfPhongApprox", phong_approx_coefficients,
+                             PhongApprox, "cubicbrdf_phong_approx_from_n")},
+    glsl="phong_approx", kernel="karis2014",
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "goldenrod"},
+    exact_at_one=False,
+    order=31,
+)
