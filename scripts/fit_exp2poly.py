@@ -10,14 +10,13 @@ so that P(t) = (n - 1) s / ln 2 * (k1 + k2 s t + k3 s^2 t^2 + k4 s^3 t^3). With
 k_j = 1/j this is the Taylor series of x^(n-1) = exp2((n - 1) log2(1 - u)); the
 fit corrects it where the truncation shows (small n). Two sides, chosen by n:
 
-- n >= N_SPLIT (2.5): k4 = 0, P a quadratic (three coefficients); in the
-  shader y = u (c0 + u (c1 + u c2)) with u = 1 - x: one subtraction, two FMAs,
-  one multiply.
-- n < N_SPLIT: four coefficients; in the shader y = (x - 1) R(x) with R the
-  same polynomial in monomials of x, so that y = x R - R is three FMAs and one
-  FMA (|R| < 10 there: without contraction x R - R is still within 6e-7).
+- n >= N_SPLIT (2.5): k4 = 0, P a quadratic (three coefficients);
+- n < N_SPLIT: four coefficients.
 
-Both sides cost four full-rate instructions, one exp2 and the multiply by x.
+The shader evaluates both as y = (x - 1) R(x), R(x) = (n - 1) / ln 2 * (k1 + k2 u
++ k3 u^2 + k4 u^3) in monomials of x: three FMAs for R and one, x R - R, for y,
+then one exp2 and the multiply by x. The set of constants is the host's (or
+from_n's) choice; the shader has no branch.
 
 The error envelope of a coefficient set at exponent n is
 
@@ -44,10 +43,13 @@ the two goals weighted by their bounds (E <= 1 everywhere: both met).
    over [0, min(1/s, 40)], each maximum refined on 2001 points between its grid
    neighbours), and the monotonicity check over 200 000 log-spaced n.
 
-Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_exp2poly.py   (about 3 minutes)
+Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_exp2poly.py   (about 8 CPU
+minutes; ``--measure-only`` prints the report of the constants in cubicbrdf.coefficients, about 1 minute)
 """
 
 from __future__ import annotations
+
+import sys
 
 import numpy as np
 from scipy.optimize import linprog
@@ -226,7 +228,8 @@ def measure(large, small, ns):
         f = lobe(large, small, x, n)
         exact = x**n
         err = np.abs(f - exact)
-        monotone &= bool(np.all(np.diff(f) >= 0)) and f.min() >= 0 and f.max() <= 1
+        # non-decreasing to within float64 rounding (a few ulp of f: x - 1 rounds below x = 1/2)
+        monotone &= bool(np.all(np.diff(f) >= -4e-16 * f[1:])) and f.min() >= 0 and f.max() <= 1
         ea = _refine(large, small, n, x, int(np.argmax(err)), "abs")
         epi = exact >= 0.5
         rel = np.where(epi, err / np.where(exact > 0, exact, 1), 0)
@@ -255,6 +258,11 @@ def _print(name, constants):
 
 
 def main() -> None:
+    if "--measure-only" in sys.argv[1:]:  # the report of the constants in cubicbrdf.coefficients
+        from cubicbrdf.coefficients import EXP2POLY_POLYNOMIALS
+
+        report({"large": np.array(EXP2POLY_POLYNOMIALS[0]), "small": np.array(EXP2POLY_POLYNOMIALS[1])})
+        return
     sides = {}
     for name, ns, start in (("large", np.geomspace(N_SPLIT, 1e5, 36)[::-1], [1.0, 0.5, 1 / 3]),
                             ("small", np.geomspace(1.005, N_SPLIT, 24)[::-1], [1.0, 0.5, 1 / 3, 0.25])):
@@ -275,6 +283,10 @@ def main() -> None:
     _print("n >= 2.5: k1, k2, k3", sides["large"])
     _print("n < 2.5: k1, k2, k3, k4", sides["small"])
     print(")")
+    report(sides)
+
+
+def report(sides) -> None:
     dense = np.unique(np.concatenate([np.geomspace(1, 1e5, 3000), np.arange(1, 257),
                                       np.linspace(N_SPLIT - 0.2, N_SPLIT + 0.2, 400)]))
     (ea, na, xa), (er, nr, xr), mono = measure(sides["large"], sides["small"], dense)

@@ -415,15 +415,15 @@ EXP2POLY_SPLIT = 2.5
 
 EXP2POLY_POLYNOMIALS = (
     (  # n >= 2.5: k1, k2, k3
-        (1.0, 0.0, 0.0, 0.0),
-        (0.5, 0.0, 0.0, 0.0),
-        (0.3333333333333333, 0.0, 0.0, 0.0),
+        (1.00014429994812, -0.0033680156726117625, 0.033367468224097946, 2.2260292259852092),  # k1
+        (0.5016069285495443, -0.06025185369677418, -4.051578338347905, -5.987843936837456),  # k2
+        (0.33791514701123676, 2.152858555772768, 4.314766053899091, 3.8536156237041967),  # k3
     ),
     (  # n < 2.5: k1, k2, k3, k4
-        (1.0, 0.0, 0.0, 0.0),
-        (0.5, 0.0, 0.0, 0.0),
-        (0.3333333333333333, 0.0, 0.0, 0.0),
-        (0.25, 0.0, 0.0, 0.0),
+        (0.9453610797156058, 0.45218755857517795, -0.836229612748535, -1.7285553569787895),  # k1
+        (1.1773929350606682, -7.088567882415945, 24.11484657120166, -5.923064590286369),  # k2
+        (-0.587633185717825, 12.502049506081795, -66.6647816211539, 37.42441897100055),  # k3
+        (0.11194614322932196, 0.7018448760213927, 33.81257907988257, -23.286700812442323),  # k4
     ),
 )
 """Constants of ``exp2poly``'s k_j, ``p_0 + p_1 s + p_2 s^2 + p_3 s^3`` (Horner's rule in s):
@@ -438,14 +438,12 @@ of the method are measured with these constants."""
 
 
 class Exp2poly(NamedTuple):
-    r"""Coefficients of :math:`x\,2^y`: for n >= 2.5 (``small`` = 0) :math:`y = u (c_0 + u (c_1 + u c_2))`,
-    :math:`u = 1 - x`; below (``small`` = 1) :math:`y = (x - 1)(c_0 + x (c_1 + x (c_2 + x c_3)))`."""
+    r"""Coefficients of :math:`x\,2^{(x - 1) R(x)}`, :math:`R(x) = c_0 + x (c_1 + x (c_2 + x c_3))`."""
 
     c0: np.ndarray
     c1: np.ndarray
     c2: np.ndarray
     c3: np.ndarray
-    small: np.ndarray
 
 
 def _horner(poly: tuple[float, ...], s: np.ndarray) -> np.ndarray:
@@ -480,36 +478,34 @@ def exp2poly_k(n: Any) -> tuple[np.ndarray, ...]:
 
 
 def exp2poly_coefficients(n: Any) -> Exp2poly:
-    r"""Coefficients of the ``exp2poly`` lobe :math:`x\,2^y` (the shader struct), float64.
+    r"""Coefficients of the ``exp2poly`` lobe :math:`x\,2^{(x - 1) R(x)}` (the shader struct), float64.
 
-    With :math:`m = (n - 1)/\ln 2` and :math:`k_j` from :func:`exp2poly_k`:
+    With :math:`m = (n - 1)/\ln 2` and :math:`k_j` from :func:`exp2poly_k`,
+    :math:`R(x) = m (k_1 + k_2 u + k_3 u^2 + k_4 u^3)`, :math:`u = 1 - x`, in
+    monomials of x:
 
-    - n >= 2.5: :math:`c_j = -m\,k_{j+1}` (j = 0, 1, 2), :math:`c_3 = 0`, ``small`` = 0;
-    - n < 2.5: the monomials in x of :math:`R(x) = m (k_1 + k_2 u + k_3 u^2 + k_4 u^3)`,
-      :math:`c_0 = m (k_1 + k_2 + k_3 + k_4)`, :math:`c_1 = -m (k_2 + 2k_3 + 3k_4)`,
-      :math:`c_2 = m (k_3 + 3k_4)`, :math:`c_3 = -m k_4`, ``small`` = 1,
+    .. math::
 
-    so that :math:`y = -m \sum_j k_j u^j` on both sides. n = 1 gives m = 0, y = 0
-    and f = x exactly. Every c is negative on the large side (no overflow to
-    inf - inf: a saturated coefficient makes y -inf and f 0).
+        c_0 = m (k_1 + k_2 + k_3 + k_4), \quad c_1 = -m (k_2 + 2k_3 + 3k_4), \quad
+        c_2 = m (k_3 + 3k_4), \quad c_3 = -m k_4
+
+    so that :math:`(x - 1) R(x) = -m \sum_j k_j u^j`. n = 1 gives m = 0, R = 0
+    and f = x exactly; :math:`c_3 = 0` for n >= :data:`EXP2POLY_SPLIT`.
 
     Examples
     --------
-    >>> c = exp2poly_coefficients(1)
-    >>> [float(v) for v in c]
-    [0.0, 0.0, 0.0, 0.0, 1.0]
-    >>> c = exp2poly_coefficients(25)
-    >>> float(c.small), float(c.c3)
-    (0.0, 0.0)
+    >>> [float(v) for v in exp2poly_coefficients(1)]
+    [0.0, 0.0, 0.0, 0.0]
+    >>> float(exp2poly_coefficients(25).c3)
+    0.0
     """
     n = as_exponent(n)
     k1, k2, k3, k4 = (np.asarray(k) for k in exp2poly_k(n))
     with _quiet():  # m ~ n / ln 2 overflows only for n > ~1e308
         m = (n - 1.0) / _LN2
-        small = n < EXP2POLY_SPLIT
-        c0 = np.where(small, m * (k1 + k2 + k3 + k4), -m * k1)
-        c1 = np.where(small, -m * (k2 + 2.0 * k3 + 3.0 * k4), -m * k2)
-        c2 = np.where(small, m * (k3 + 3.0 * k4), -m * k3)
-        c3 = np.where(small, -m * k4, 0.0)
-    # "+ 0.0": the -0.0 of -m k at n = 1 becomes 0.0
-    return Exp2poly(*(_scalar_or_array(v + 0.0) for v in (c0, c1, c2, c3, small.astype(np.float64))))
+        c0 = m * (k1 + k2 + k3 + k4)
+        c1 = -m * (k2 + 2.0 * k3 + 3.0 * k4)
+        c2 = m * (k3 + 3.0 * k4)
+        c3 = -m * k4
+    # "+ 0.0": the -0.0 of -m k at n = 1 (and of c3 above the split) becomes 0.0
+    return Exp2poly(*(_scalar_or_array(v + 0.0) for v in (c0, c1, c2, c3)))

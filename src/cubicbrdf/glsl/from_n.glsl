@@ -154,31 +154,32 @@ CubicbrdfCombinedMonomial cubicbrdf_combined_monomial_from_n(float n) {
     return m;
 }
 
-// ops: add=1 mul=4 fma=9 div=0 rcp=1 transcendental=0 compare=1 select=0
+// ops: add=5 mul=5 fma=17 div=0 rcp=1 transcendental=0 compare=1 select=0
 CubicbrdfExp2poly cubicbrdf_exp2poly_from_n(float n) {
-    // k_j = p0 + s (p1 + s (p2 + s p3)): EXP2POLY_POLYNOMIALS, the side chosen by n (EXP2POLY_SPLIT);
-    // y = -m (k1 u + k2 u^2 + ...), m = (n - 1) / ln 2, so n = 1 gives y = 0 exactly
+    // k_j = p0 + s (p1 + s (p2 + s p3)): EXP2POLY_POLYNOMIALS, the set chosen by n (EXP2POLY_SPLIT);
+    // R(x) = m (k1 + k2 u + k3 u^2 + k4 u^3) in monomials of x, m = (n - 1) / ln 2 (n = 1: R = 0)
     float u = 1.0 / n;
     float s = u * (0.5 + (1.0 - u) * cubicbrdf_from_n_gap(u));
     float m = (n - 1.0) * 1.4426950408889634;
-    CubicbrdfExp2poly c;
+    float k1;
+    float k2;
+    float k3;
+    float k4 = 0.0;
     if (n < ${esplit}) {
-        float k1 = ${es10} + s * (${es11} + s * (${es12} + s * ${es13}));
-        float k2 = ${es20} + s * (${es21} + s * (${es22} + s * ${es23}));
-        float k3 = ${es30} + s * (${es31} + s * (${es32} + s * ${es33}));
-        float k4 = ${es40} + s * (${es41} + s * (${es42} + s * ${es43}));
-        c.c0 = m * (k1 + k2 + k3 + k4);
-        c.c1 = -m * (k2 + 2.0 * k3 + 3.0 * k4);
-        c.c2 = m * (k3 + 3.0 * k4);
-        c.c3 = -m * k4;
-        c.small = 1.0;
+        k1 = ${es10} + s * (${es11} + s * (${es12} + s * ${es13}));
+        k2 = ${es20} + s * (${es21} + s * (${es22} + s * ${es23}));
+        k3 = ${es30} + s * (${es31} + s * (${es32} + s * ${es33}));
+        k4 = ${es40} + s * (${es41} + s * (${es42} + s * ${es43}));
     } else {
-        c.c0 = -m * (${el10} + s * (${el11} + s * (${el12} + s * ${el13})));
-        c.c1 = -m * (${el20} + s * (${el21} + s * (${el22} + s * ${el23})));
-        c.c2 = -m * (${el30} + s * (${el31} + s * (${el32} + s * ${el33})));
-        c.c3 = 0.0;
-        c.small = 0.0;
+        k1 = ${el10} + s * (${el11} + s * (${el12} + s * ${el13}));
+        k2 = ${el20} + s * (${el21} + s * (${el22} + s * ${el23}));
+        k3 = ${el30} + s * (${el31} + s * (${el32} + s * ${el33}));
     }
+    CubicbrdfExp2poly c;
+    c.c0 = m * (k1 + k2 + k3 + k4);
+    c.c1 = -m * (k2 + 2.0 * k3 + 3.0 * k4);
+    c.c2 = m * (k3 + 3.0 * k4);
+    c.c3 = -m * k4;
     return c;
 }
 

@@ -239,19 +239,17 @@ _SPLIT32 = np.float32(EXP2POLY_SPLIT)
 
 
 @njit(inline="always")
-def _exp2poly_sides(n, s, m, large, small_k, split, zero, one, two, three, big):
-    """``(c0, c1, c2, c3, small)`` from the k_j polynomials in s (glsl/from_n.glsl's steps; both sides
-    computed, one kept)."""
-    k1, k2, k3, k4 = (_horner(s, small_k[0]), _horner(s, small_k[1]), _horner(s, small_k[2]),
-                      _horner(s, small_k[3]))
-    l1, l2, l3 = _horner(s, large[0]), _horner(s, large[1]), _horner(s, large[2])
-    w = one * (n < split)  # 1 below the split, else 0: a blend, exact for w in {0, 1} (no branch: numba
-    v = one - w            # mis-scopes the phi of an inlined conditional)
-    c0 = w * _sat(m * (k1 + k2 + k3 + k4), big) + v * _sat(-m * l1, big)
-    c1 = w * _sat(-m * (k2 + two * k3 + three * k4), big) + v * _sat(-m * l2, big)
-    c2 = w * _sat(m * (k3 + three * k4), big) + v * _sat(-m * l3, big)
-    c3 = w * _sat(-m * k4, big)
-    return c0 + zero, c1 + zero, c2 + zero, c3 + zero, w
+def _exp2poly_r(n, s, m, large, small_k, split, zero, one, two, three, big):
+    """``(c0, c1, c2, c3)`` from the k_j polynomials in s (glsl/from_n.glsl's steps). Both sets are
+    computed and blended by w in {0, 1} (exact): numba mis-scopes the phi of an inlined conditional."""
+    w = one * (n < split)
+    v = one - w
+    k1 = w * _horner(s, small_k[0]) + v * _horner(s, large[0])
+    k2 = w * _horner(s, small_k[1]) + v * _horner(s, large[1])
+    k3 = w * _horner(s, small_k[2]) + v * _horner(s, large[2])
+    k4 = w * _horner(s, small_k[3])
+    return (_sat(m * (k1 + k2 + k3 + k4), big) + zero, _sat(-m * (k2 + two * k3 + three * k4), big) + zero,
+            _sat(m * (k3 + three * k4), big) + zero, _sat(-m * k4, big) + zero)
 
 
 @njit(inline="always")
@@ -259,7 +257,7 @@ def _exp2poly32(n):
     u = _ONE32 / n
     s = u * (_HALF32 + (_ONE32 - u) * _gap32(u))
     m = (n - _ONE32) * _INV_LN2_32
-    return _exp2poly_sides(n, s, m, _E2_LARGE_32, _E2_SMALL_32, _SPLIT32, _F32(0), _ONE32, _TWO32, _F32(3),
+    return _exp2poly_r(n, s, m, _E2_LARGE_32, _E2_SMALL_32, _SPLIT32, _F32(0), _ONE32, _TWO32, _F32(3),
                            _F32(_F32_MAX))
 
 
@@ -267,11 +265,11 @@ def _exp2poly32(n):
 def _exp2poly64(n):
     s, q, ns = _gap64(n)
     m = (n - 1.0) / _LN2
-    return _exp2poly_sides(n, s, m, _E2_LARGE_64, _E2_SMALL_64, EXP2POLY_SPLIT, 0.0, 1.0, 2.0, 3.0, _F64_MAX)
+    return _exp2poly_r(n, s, m, _E2_LARGE_64, _E2_SMALL_64, EXP2POLY_SPLIT, 0.0, 1.0, 2.0, 3.0, _F64_MAX)
 
 
 def exp2poly(n):
-    """``(c0, c1, c2, c3, small)`` of exp2poly at n."""
+    """``(c0, c1, c2, c3)`` of exp2poly at n."""
     raise NotImplementedError("only callable from compiled code")
 
 

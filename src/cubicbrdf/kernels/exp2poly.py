@@ -1,10 +1,9 @@
 r"""Compiled ``exp2poly`` lobe (see :mod:`cubicbrdf.lobes.exp2poly`).
 
-.. math:: f(x) = x\,2^y, \quad y = u (c_0 + u (c_1 + u c_2)) \ (n \ge 2.5), \quad
-          y = (x - 1)(c_0 + x (c_1 + x (c_2 + x c_3))) \ (n < 2.5)
+.. math:: f(x) = x\,2^{(x - 1) R(x)}, \quad R(x) = c_0 + x (c_1 + x (c_2 + x c_3))
 
-Four FMA-class operations, one exp2 and one multiply per value; the side is
-chosen once per call for one n (two loops), per element for an array n.
+Three FMAs for R, (x - 1) R (exact x - 1 times R: the value of the shader's
+one FMA x R - R), one exp2 and one multiply per value; no branch.
 """
 
 from __future__ import annotations
@@ -22,25 +21,19 @@ FLOAT32_FROM_N = True
 
 
 @njit(inline="always")
-def _exp2poly(x, c0, c1, c2, c3, small):
-    one = type(x)(1)
-    if small > type(x)(0.5):
-        r = c0 + x * (c1 + x * (c2 + x * c3))
-        y = (x - one) * r  # = x r - r with one rounding, as an FMA
-    else:
-        u = one - x
-        y = u * (c0 + u * (c1 + u * c2))
-    return x * np.exp2(y)
+def _exp2poly(x, c0, c1, c2, c3):
+    r = c0 + x * (c1 + x * (c2 + x * c3))
+    return x * np.exp2((x - type(x)(1)) * r)  # x - 1 exact for x >= 1/2: one rounding, as the FMA x r - r
 
 
 @njit(**JIT)
-def kernel(x, out, serial, c0, c1, c2, c3, small):
+def kernel(x, out, serial, c0, c1, c2, c3):
     if serial:
         for i in range(x.size):
-            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i), at(small, i))
+            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i))
     else:
         for i in prange(x.size):
-            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i), at(small, i))
+            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i))
 
 
 @njit(**JIT)
@@ -48,13 +41,13 @@ def element_kernel(x, n, out, serial):
     if serial:
         for i in range(x.size):
             xi = clamp(x[i])
-            c0, c1, c2, c3, small = exp2poly_from_n(type(xi)(n[i]))
-            out[i] = _exp2poly(xi, c0, c1, c2, c3, small)
+            c0, c1, c2, c3 = exp2poly_from_n(type(xi)(n[i]))
+            out[i] = _exp2poly(xi, c0, c1, c2, c3)
     else:
         for i in prange(x.size):
             xi = clamp(x[i])
-            c0, c1, c2, c3, small = exp2poly_from_n(type(xi)(n[i]))
-            out[i] = _exp2poly(xi, c0, c1, c2, c3, small)
+            c0, c1, c2, c3 = exp2poly_from_n(type(xi)(n[i]))
+            out[i] = _exp2poly(xi, c0, c1, c2, c3)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

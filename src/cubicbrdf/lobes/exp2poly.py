@@ -24,8 +24,8 @@ within [0, 1] and increasing in x (:math:`f' = 2^y (1 + x \ln 2\, dy/dx)` and
 checked exactly over 200 000 n). Measured for every real n in [1, 1e5]
 (scripts/fit_exp2poly.py; docs/beyond.md): whole-lobe absolute error and
 epicentre relative error both below the goals (1/255 and 0.2 %).
-Float32: u = 1 - x is exact near 1 and the large side's terms share one sign;
-the small side's R stays below 10 in magnitude.
+Float32: x - 1 is exact for x >= 1/2, so (x - 1) R rounds once, and R's
+monomials sum to less than 4 |R(1)| (no cancellation to speak of).
 """
 
 from __future__ import annotations
@@ -42,15 +42,11 @@ __all__ = ["exp2poly_lobe", "exp2poly_lobe_derivative"]
 
 
 def _terms(x: np.ndarray, n: np.ndarray):
-    record = exp2poly_coefficients(n)
-    c0, c1, c2, c3 = (to_dtype(v, x.dtype) for v in record[:4])
-    small = np.asarray(record.small) > 0.5
-    u = 1 - x
+    c0, c1, c2, c3 = (to_dtype(v, x.dtype) for v in exp2poly_coefficients(n))
     with np.errstate(over="ignore", invalid="ignore"):  # saturated coefficients: y -> -inf, f -> 0
-        y_large = u * (c0 + u * (c1 + u * c2))
         r = c0 + x * (c1 + x * (c2 + x * c3))
-        y_small = (x - 1) * r  # = x r - r, what one FMA computes (x - 1 is exact for x >= 1/2)
-    return c0, c1, c2, c3, small, u, r, np.where(small, y_small, y_large)
+        y = (x - 1) * r  # x - 1 is exact for x >= 1/2: one rounding, the value of the shader's FMA x r - r
+    return c0, c1, c2, c3, r, y
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -59,13 +55,12 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    c0, c1, c2, c3, small, u, r, y = _terms(x, n)
+    c0, c1, c2, c3, r, y = _terms(x, n)
     with np.errstate(over="ignore", invalid="ignore"):
-        dy_large = -(c0 + u * (2 * c1 + u * (3 * c2)))
-        dy_small = r + (x - 1) * (c1 + x * (2 * c2 + x * (3 * c3)))
+        dy = r + (x - 1) * (c1 + x * (2 * c2 + x * (3 * c3)))
         e = np.exp2(y)
         # f = x 2^y: f' = 2^y (1 + x ln 2 dy/dx)
-        out = e * (1 + x * np.log(2).astype(x.dtype) * np.where(small, dy_small, dy_large))
+        out = e * (1 + x * np.log(2).astype(x.dtype) * dy)
     return np.where(e == 0, 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
 
 
