@@ -364,7 +364,7 @@ def test_negative_zero_clamps_to_positive_zero(method):
         backends = ("numpy",) if dtype == np.float16 else ("numpy", "numba")
         for backend in backends:
             out = lobe(np.array([-0.0, -1.0, -np.inf], dtype=dtype), 25, method, backend=backend)
-            if method == "sg":  # e^-n at x = 0
+            if method in ("sg", "phong_approx"):  # e^-n (Unreal's: e^-(n + 0.775)) at x = 0
                 assert np.all(out == out[0]) and not np.any(np.signbit(out)), out
                 continue
             assert np.all(out == 0) and not np.any(np.signbit(out)), (backend, dtype, out)

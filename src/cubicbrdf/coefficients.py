@@ -506,6 +506,6 @@ def exp2poly_coefficients(n: Any) -> Exp2poly:
         c0 = m * (k1 + k2 + k3 + k4)
         c1 = -m * (k2 + 2.0 * k3 + 3.0 * k4)
         c2 = m * (k3 + 3.0 * k4)
-        c3 = -m * k4
+        c3 = np.where(k4 == 0.0, 0.0, -m * np.where(k4 == 0.0, 1.0, k4))  # 0 above the split, also for m = inf
     # "+ 0.0": the -0.0 of -m k at n = 1 (and of c3 above the split) becomes 0.0
     return Exp2poly(*(_scalar_or_array(v + 0.0) for v in (c0, c1, c2, c3)))

@@ -244,6 +244,7 @@ def _exp2poly_r(n, s, m, large, small_k, split, zero, one, two, three, big):
     computed and blended by w in {0, 1} (exact): numba mis-scopes the phi of an inlined conditional."""
     w = one * (n < split)
     v = one - w
+    m = _sat(m, big)  # finite, so that -m k4 = 0 above the split even where (n - 1) / ln 2 overflows
     k1 = w * _horner(s, small_k[0]) + v * _horner(s, large[0])
     k2 = w * _horner(s, small_k[1]) + v * _horner(s, large[1])
     k3 = w * _horner(s, small_k[2]) + v * _horner(s, large[2])
