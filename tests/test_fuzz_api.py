@@ -332,6 +332,16 @@ def test_bad_shading_coefficients_name_the_argument(arg, bad):
             cubicbrdf.shade, [0, 0, 1], [0, 0, 1], [0, 0, 1], 25, **{arg: bad})
 
 
+@FEW
+@given(st.one_of(st.text(max_size=12), st.integers(), st.floats(), st.none()))
+def test_recommended_method_refuses_any_other_target(target):
+    if isinstance(target, str) and target.strip().lower() in ("gpu", "cpu", "software"):
+        assert cubicbrdf.recommended_method(target) in LOBE_METHODS
+        return
+    with pytest.raises(ValueError, match="target must be one of"):
+        cubicbrdf.recommended_method(target)
+
+
 def test_every_public_name_is_fuzzed():
     covered = {
         "LOBE_METHODS", "RECOMMENDED_METHOD", "LobeModel", "__version__", "blinn_cosine", "coefficient_table",
@@ -341,7 +351,7 @@ def test_every_public_name_is_fuzzed():
         "split_point", "table_row", "tail_coefficients", "tail_lobe", "tail_stable_coefficients",
         "models_tagged", "parse_model_name", "register_model", "shader_spec", "poly8_lobe", "poly8_support",
         "exponent_from_roughness", "roughness_from_exponent",
-        "normalization", "brdf", "sample_half_vector",
+        "normalization", "brdf", "sample_half_vector", "recommended_method",
     }
     assert set(cubicbrdf.__all__) == covered  # a new public name needs a property here
     assert cubicbrdf.RECOMMENDED_METHOD in LOBE_METHODS

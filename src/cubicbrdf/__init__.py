@@ -8,6 +8,7 @@ coefficients and tables, and the illumination model they plug into.
 Public objects
 --------------
 - :func:`lobe`, :func:`lobe_derivative`, :data:`LOBE_METHODS`
+- :func:`recommended_method` (which model on a GPU, a CPU, a software rasteriser, by measured cost)
 - :func:`cubic_coefficients`, :func:`cubic_stable_coefficients`,
   :func:`tail_coefficients`, :func:`tail_stable_coefficients`,
   :func:`split_point`, :func:`split_gap`
@@ -72,6 +73,7 @@ from .lobes import (
 )
 from .lobes.poly8 import poly8_lobe, poly8_support
 from .physical import brdf, normalization, sample_half_vector
+from .recommend import recommended_method
 from .shading import shade
 from .tables import coefficient_table, table_row
 
@@ -107,6 +109,7 @@ __all__ = [
     "power_k_lobe",
     "rational4_coefficients",
     "rational4_lobe",
+    "recommended_method",
     "register_model",
     "roughness_from_exponent",
     "sample_half_vector",

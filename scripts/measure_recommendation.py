@@ -1,0 +1,92 @@
+"""Regenerate ``src/cubicbrdf/_measured.py``, the measurements behind ``cubicbrdf.recommended_method``.
+
+For every registered model without a free option:
+
+- accuracy over real n in [1, 1e5]: the worst whole-lobe absolute error and
+  the worst epicentre (x^n >= 1/2) relative error, float64, on 480 n (400
+  log-spaced and every integer up to 80), per n 4001 cosines uniform in x and
+  4001 uniform in t = (1 - x)/s over [0, min(1/s, 40)];
+- cost, as a ratio to pow (``exact``) in the same run:
+  ``gpu``: the largest of ``cubicbrdf.gpu_isa``'s ratio_to_pow over gfx1030,
+  gfx1100 (Mesa RADV ACO, null device) and sm_90 (clang-19 PTX, pipe-bound
+  model), fragment shader of ``bench --only gl``, uniform n, 64 lights;
+  ``cpu``: the numba kernel's float32 throughput in a ``cubicbrdf bench --only
+  cpu`` JSON; ``software``: llvmpipe's marginal time per light with uniform n
+  in the same JSON (``gl`` part).
+
+Usage: PYTHONPATH=src .venv/bin/python scripts/measure_recommendation.py BENCH.json
+where BENCH.json came from ``cubicbrdf bench --only cpu,gl --json BENCH.json`` on the machine to describe.
+"""
+
+from __future__ import annotations
+
+import json
+import pprint
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import cubicbrdf
+from cubicbrdf.gpu_isa import measure
+from cubicbrdf.lobes import get_model, variants
+
+OUT = Path(__file__).resolve().parents[1] / "src" / "cubicbrdf" / "_measured.py"
+GPU_ARCHS = ("gfx1030", "gfx1100", "sm_90")
+
+
+def _models() -> list[str]:
+    return [key for key in variants() if ":" not in key and not {k for k in get_model(key).options if k != "form"}]
+
+
+def accuracy(model: str) -> dict[str, float]:
+    ns = np.unique(np.concatenate([np.geomspace(1, 1e5, 400), np.arange(1, 81)]))
+    worst = {"whole_lobe_abs": 0.0, "whole_lobe_n": 1.0, "epicentre_rel": 0.0, "epicentre_n": 1.0}
+    for n in ns:
+        s = float(cubicbrdf.split_gap(n))
+        x = np.unique(np.concatenate([np.linspace(0, 1, 4001), 1 - s * np.linspace(0, min(1 / s, 40.0), 4001)]))
+        x = x[(x >= 0) & (x <= 1)]
+        exact = x**n
+        err = np.abs(cubicbrdf.lobe(x, n, model) - exact)
+        epi = exact >= 0.5
+        whole, rel = float(err.max()), float((err[epi] / exact[epi]).max())
+        if whole > worst["whole_lobe_abs"]:
+            worst.update(whole_lobe_abs=whole, whole_lobe_n=float(n))
+        if rel > worst["epicentre_rel"]:
+            worst.update(epicentre_rel=rel, epicentre_n=float(n))
+    return worst
+
+
+def main() -> None:
+    bench = json.loads(Path(sys.argv[1]).read_text())
+    models = _models()
+    isa = measure(models=models, archs=GPU_ARCHS, lights=(64,), variants=("uniform",), stages=("fragment",))
+    gpu = {arch: {m: isa[arch][m]["uniform"]["lights"]["64"]["ratio_to_pow"] for m in models} for arch in GPU_ARCHS}
+    cpu = bench["cpu"]
+    gl = bench["gl"]
+    data = {
+        "accuracy": {m: accuracy(m) for m in models},
+        "cost": {
+            "gpu": {"ratio_to_pow": {m: max(gpu[a][m] for a in GPU_ARCHS) for m in models}, "per_arch": gpu,
+                    "source": ("cubicbrdf.gpu_isa: ACO inverse throughput (Mesa "
+                               f"{isa['gfx1100']['target']['driver']}, RADV null device) on gfx1030 and gfx1100, "
+                               "PTX pipe-bound cycles (clang-19) on sm_90; the GL bench's fragment shader, uniform n, "
+                               "64 lights; the largest ratio of the three")},
+            "cpu": {"ratio_to_pow": {m: cpu["exact"]["numba"] / cpu[m]["numba"] for m in models if m in cpu},
+                    "source": (f"cubicbrdf bench --only cpu: numba, float32, n = {bench['n']}, {bench['size']} values, "
+                               f"{bench['machine']['cpu']}, {bench['machine']['cores']} cores")},
+            "software": {"ratio_to_pow": {m: gl[m]["uniform_ratio_to_pow"] for m in models if m in gl},
+                         "source": (f"cubicbrdf bench --only gl: {bench['machine']['gl']['renderer']}, "
+                                    f"{bench['gl_size'][0]}x{bench['gl_size'][1]}, {bench['gl_lights']} lights, "
+                                    "uniform n, marginal time per light")},
+        },
+    }
+    text = ('"""Measurements behind :func:`cubicbrdf.recommended_method`; written by '
+            'scripts/measure_recommendation.py (do not edit)."""\n\n'
+            f"MEASURED = {pprint.pformat(data, width=110, sort_dicts=False)}\n")
+    OUT.write_text(text)
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
