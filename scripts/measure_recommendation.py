@@ -68,7 +68,7 @@ def main() -> None:
         "accuracy": {m: accuracy(m) for m in models},
         "cost": {
             "gpu": {"ratio_to_pow": {m: max(gpu[a][m] for a in GPU_ARCHS) for m in models}, "per_arch": gpu,
-                    "source": ("cubicbrdf.gpu_isa: ACO inverse throughput (Mesa "
+                    "source": ("cubicbrdf.gpu_isa: ACO inverse throughput ("
                                f"{isa['gfx1100']['target']['driver']}, RADV null device) on gfx1030 and gfx1100, "
                                "PTX pipe-bound cycles (clang-19) on sm_90; the GL bench's fragment shader, uniform n, "
                                "64 lights; the largest ratio of the three")},

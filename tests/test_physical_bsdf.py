@@ -46,7 +46,12 @@ def test_scale_interpolated_is_close_to_normalization(method, options):
     n = np.geomspace(1, 1e4, 700)
     got = scale_interpolated(n, method, **options)
     want = normalization(n, method, **options)
-    worst = np.max(np.abs(got / want - 1))
+    err = np.abs(got / want - 1)
+    if method == "exp2poly":  # its two coefficient sets meet at n = 2.5 with a step (c_n by 0.16 %)
+        step = np.abs(np.log2(n / 2.5)) <= 3 / 32  # the 4-point stencil on the 2^(j/32) grid around it
+        assert err[step].max() < 2e-3
+        err = err[~step]
+    worst = np.max(err)
     assert worst < (2e-6 if method == "cubic" else 3e-8), worst
     drop = scale_interpolated(n, method, drop_in=True, **options)
     np.testing.assert_allclose(drop, (n + 2) / (2 * np.pi), rtol=1e-12)

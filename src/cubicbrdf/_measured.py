@@ -101,9 +101,9 @@ MEASURED = {'accuracy': {'exact': {'whole_lobe_abs': 0.0, 'whole_lobe_n': 1.0, '
                                          'rational4': 1.7291105121293802,
                                          'poly8': 1.0404312668463611,
                                          'exp2poly': 0.7816711590296496}},
-                  'source': 'cubicbrdf.gpu_isa: ACO inverse throughput (Mesa Mesa 22.3.6, RADV null device) '
-                            'on gfx1030 and gfx1100, PTX pipe-bound cycles (clang-19) on sm_90; the GL '
-                            "bench's fragment shader, uniform n, 64 lights; the largest ratio of the three"},
+                  'source': 'cubicbrdf.gpu_isa: ACO inverse throughput (Mesa 22.3.6, RADV null device) on '
+                            "gfx1030 and gfx1100, PTX pipe-bound cycles (clang-19) on sm_90; the GL bench's "
+                            'fragment shader, uniform n, 64 lights; the largest ratio of the three'},
           'cpu': {'ratio_to_pow': {'exact': 1.0,
                                    'schlick': 0.06533753959323173,
                                    'sg': 0.45200983927326416,

@@ -1,0 +1,90 @@
+"""Cost of each candidate form of x exp2(-t P(t)) on the GPU compilers, beside pow (docs/beyond.md's table).
+
+Every candidate is registered as a throw-away model (its GLSL only) and
+measured by :func:`cubicbrdf.gpu_isa.measure` exactly as the registry's models
+are: the GL bench's fragment shader, uniform n (the struct loaded once), 64
+lights; ratio_to_pow is the marginal inverse throughput (AMD, ACO) or
+pipe-bound cycles (NVIDIA sm_90 PTX) over pow's in the same run.
+
+Candidates (u = 1 - x; c the struct's fields):
+
+- ``p1``: y = c0 u (one coefficient)               - ``p2``: y = u (c0 + u c1)
+- ``p3``: y = u (c0 + u (c1 + u c2))               - ``p4``: y = u (c0 + u (c1 + u (c2 + u c3)))
+- ``p4x``: R cubic in x, y = x R - R (needs FMA contraction for float32 accuracy)
+- ``p4sub``: R cubic in x, y = (x - 1) R
+- ``branch``: p3 for n >= 2.5 and p4x below, on a uniform flag
+- ``exp2poly``: the registered model (R cubic in x, y = mix(-R, 0, x))
+
+Usage: PYTHONPATH=src .venv/bin/python scripts/exp2poly_candidates.py   (about 30 s)
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+import cubicbrdf
+from cubicbrdf.gpu_isa import measure
+from cubicbrdf.lobes import LobeModel, shader_spec
+from cubicbrdf.lobes.model import unregister
+
+BODIES = {
+    "p1": ("float y = c.c0 * (x - 1.0);", 1),
+    "p2": ("float u = 1.0 - x;\n    float y = u * (c.c0 + u * c.c1);", 2),
+    "p3": ("float u = 1.0 - x;\n    float y = u * (c.c0 + u * (c.c1 + u * c.c2));", 3),
+    "p4": ("float u = 1.0 - x;\n    float y = u * (c.c0 + u * (c.c1 + u * (c.c2 + u * c.c3)));", 4),
+    "p4x": ("float r = c.c0 + x * (c.c1 + x * (c.c2 + x * c.c3));\n    float y = x * r - r;", 4),
+    "p4sub": ("float r = c.c0 + x * (c.c1 + x * (c.c2 + x * c.c3));\n    float y = (x - 1.0) * r;", 4),
+    "branch": ("float y;\n    if (c.c4 > 0.5) {\n        float r = c.c0 + x * (c.c1 + x * (c.c2 + x * c.c3));\n"
+               "        y = x * r - r;\n    } else {\n        float u = 1.0 - x;\n"
+               "        y = u * (c.c0 + u * (c.c1 + u * c.c2));\n    }", 5),
+}
+ARCHS = ("gfx1030", "gfx1100", "sm_90")
+
+
+def _register(directory: Path) -> list[str]:
+    names = []
+    for key, (body, fields) in BODIES.items():
+        name = f"candidate_{key}"
+        struct = f"CubicbrdfCandidate{key.capitalize()}"
+        record = NamedTuple(struct, [(f"c{i}", float) for i in range(fields)])
+        decl = "".join(f"    float c{i};\n" for i in range(fields))
+        glsl = directory / f"{name}.glsl"
+        glsl.write_text(f"struct {struct} {{\n{decl}}};\n\n"
+                        f"// ops: add=0 mul=0 fma=0 div=0 rcp=0 transcendental=1 compare=0 select=0\n"
+                        f"float cubicbrdf_{name}(float x, {struct} c) {{\n    x = clamp(x, 0.0, 1.0);\n"
+                        f"    {body}\n    return x * exp2(y);\n}}\n")
+
+        def coefficients(n, _record=record, _fields=fields, **_):
+            return _record(*([-1.0] * _fields))
+
+        cubicbrdf.register_model(LobeModel(
+            name, lambda x, n: x, lambda x, n: np.ones_like(x), name, "candidate",
+            shaders={"": shader_spec(f"cubicbrdf_{name}", struct, coefficients, record)},
+            glsl=str(glsl), kernel=None, kernel_reason="a throw-away candidate", order=1000))
+        names.append(name)
+    return names
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        names = _register(Path(tmp))
+        try:
+            models = ["exact", "sg", "poly8", "combined", "exp2poly", *names]
+            r = measure(models=models, archs=ARCHS, lights=(64,), variants=("uniform",), stages=("fragment",))
+        finally:
+            for name in names:
+                unregister(name)
+    print(f"{'model':18s}" + "".join(f"{a:>10s}" for a in ARCHS) + "   (ratio to pow; AMD marginal VALU/trans a light)")
+    for m in models:
+        entries = [r[a][m]["uniform"]["lights"]["64"] for a in ARCHS]
+        amd = entries[1]["marginal"]["counts"]
+        print(f"{m.removeprefix('candidate_'):18s}" + "".join(f"{e['ratio_to_pow']:10.2f}" for e in entries)
+              + f"   {amd['valu'] / 64:.1f} / {amd['transcendental'] / 64:.1f}")
+
+
+if __name__ == "__main__":
+    main()
