@@ -44,7 +44,12 @@ the two goals weighted by their bounds (E <= 1 everywhere: both met).
    neighbours), and the monotonicity check over 200 000 log-spaced n.
 
 Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_exp2poly.py   (about 8 CPU
-minutes; ``--measure-only`` prints the report of the constants in cubicbrdf.coefficients, about 1 minute)
+minutes; ``--measure-only`` prints the report of the constants in cubicbrdf.coefficients, about 1 minute;
+``--keep-large`` refits only the n < 2.5 side, from the package's constants; ``--continuous`` holds that
+side equal to the other at n = 2.5. Measured with --keep-large --continuous: the same worst errors, the
+sides meeting, but constants up to 1225 in size whose float32 evaluation in ``from_n`` loses ~1e-5 of
+the lobe, against 67 and ~1e-6 for the independent fit, which the package keeps: the lobe steps by at
+most 0.31 % of the peak at n = 2.5.)
 """
 
 from __future__ import annotations
@@ -151,11 +156,31 @@ def _slope_rows(constants, s_c):
     return np.concatenate(rows), np.concatenate(grads)
 
 
-def fit_closed_form(ns, per_n, targets, iterations=50):
+def fit_closed_form(ns, per_n, targets, anchor=None, start=None, iterations=50):
+    """Minimax closed form. ``anchor`` (k_j at s(N_SPLIT)): each k_j is held to it there, so that the lobe
+    is continuous in n across the split (k_j = anchor_j + (s - s0) q_j(s), q_j a quadratic); ``start``:
+    constants to start from (least squares in the values of k_j over the fit's s)."""
     s = _gap(ns)
     nk = per_n.shape[1]
+    if anchor is None:  # constants = v
+        offset = np.zeros(nk * DEGREE)
+        lift = np.eye(nk * DEGREE)
+    else:  # constants = offset + lift @ v, v the coefficients of the q_j
+        s0 = _gap(N_SPLIT)
+        t = np.zeros((DEGREE, DEGREE - 1))
+        for i in range(DEGREE - 1):
+            t[i, i], t[i + 1, i] = -s0, 1.0  # (s - s0) s^i in monomials
+        offset = np.concatenate([[a] + [0.0] * (DEGREE - 1) for a in anchor])
+        lift = np.kron(np.eye(nk), t)
     basis = np.stack([s**j for j in range(DEGREE)], axis=1)
-    constants = np.array([np.linalg.lstsq(basis, per_n[:, i], rcond=None)[0] for i in range(nk)])
+    target = per_n if start is None else closed_form(start, s).T
+    free = np.concatenate([np.linalg.lstsq(basis, target[:, i], rcond=None)[0] for i in range(nk)])
+    big = np.kron(np.eye(nk), basis)
+    v = np.linalg.lstsq(big @ lift, big @ (free - offset), rcond=None)[0]
+
+    def consts_of(v):
+        return (offset + lift @ v).reshape(nk, DEGREE)
+
     data = []
     for n in ns:
         u, _ = fit_grid(n)
@@ -171,30 +196,29 @@ def fit_closed_form(ns, per_n, targets, iterations=50):
             e = (f - exact) * w * sc
             dp = sn ** np.arange(DEGREE)
             full = np.concatenate([jac[:, j:j + 1] * dp[None, :] for j in range(nk)], axis=1) * (w * sc)[:, None]
-            out.append((e, full))
+            out.append((e, full @ lift))
         return out
 
     def worst_of(consts):
         return max(max(float(np.max(np.abs(e))) for e, _ in evaluate(consts)),
                    float(np.max(_slope_rows(consts, s_c)[0])))
 
-    worst = worst_of(constants)
-    radius = 0.05 * np.maximum(np.abs(constants.ravel()), 1e-4)
+    worst = worst_of(consts_of(v))
+    radius = 0.05 * np.maximum(np.abs(v), 1e-4)
     for _ in range(iterations):
-        pieces = evaluate(constants)
+        pieces = evaluate(consts_of(v))
         rows_e = np.concatenate([e[np.abs(e) >= 0.5 * worst] for e, _ in pieces])
         rows_j = np.concatenate([j[np.abs(e) >= 0.5 * worst] for e, j in pieces])
-        h, grad = _slope_rows(constants, s_c)
-        d = _lp_step(rows_e, rows_j, radius, h, grad)
-        trial = constants + d.reshape(nk, DEGREE)
-        w_trial = worst_of(trial)
+        h, grad = _slope_rows(consts_of(v), s_c)
+        trial = v + _lp_step(rows_e, rows_j, radius, h, grad @ lift)
+        w_trial = worst_of(consts_of(trial))
         if w_trial < worst:
-            constants, worst, radius = trial, w_trial, radius * 1.5
+            v, worst, radius = trial, w_trial, radius * 1.5
         else:
             radius = radius * 0.3
         if radius.max() < 1e-14:
             break
-    return constants, worst
+    return consts_of(v), worst
 
 
 # ------------------------------------------------------------------------------------ the report
@@ -263,9 +287,16 @@ def main() -> None:
 
         report({"large": np.array(EXP2POLY_POLYNOMIALS[0]), "small": np.array(EXP2POLY_POLYNOMIALS[1])})
         return
-    sides = {}
+    sides, previous = {}, None
+    if "--keep-large" in sys.argv[1:]:  # refit the n < 2.5 side only, against the package's constants
+        from cubicbrdf.coefficients import EXP2POLY_POLYNOMIALS
+
+        sides["large"] = np.array(EXP2POLY_POLYNOMIALS[0])
+        previous = np.array(EXP2POLY_POLYNOMIALS[1])
     for name, ns, start in (("large", np.geomspace(N_SPLIT, 1e5, 36)[::-1], [1.0, 0.5, 1 / 3]),
                             ("small", np.geomspace(1.005, N_SPLIT, 24)[::-1], [1.0, 0.5, 1 / 3, 0.25])):
+        if name in sides:
+            continue
         k, rows, targets = np.array(start), [], []
         for n in ns:
             k, worst = fit_one(n, k)
@@ -276,7 +307,10 @@ def main() -> None:
         print(f"{name} side, per-n minimax: worst envelope {targets[i]:.4f} at n = {ns[i]:.3f} (1 = at a bound)")
         for n, row, t in zip(ns[::-1][::8], rows[::-1][::8], targets[::-1][::8]):
             print(f"   n = {n:10.3f}  k = {np.array2string(row, precision=6)}  envelope {t:.4f}")
-        constants, ratio = fit_closed_form(ns, rows, targets)
+        # "--continuous": the n < 2.5 side meets the other at the split (k1..k3 equal there, k4 = 0)
+        anchor = ([*closed_form(sides["large"], _gap(N_SPLIT)), 0.0]
+                  if name == "small" and "--continuous" in sys.argv[1:] else None)
+        constants, ratio = fit_closed_form(ns, rows, targets, anchor, previous if name == "small" else None)
         print(f"   closed form: worst envelope / max(per-n optimum, {FLOOR}) = {ratio:.4f}")
         sides[name] = constants
     print("EXP2POLY_POLYNOMIALS = (")
