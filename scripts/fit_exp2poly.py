@@ -46,10 +46,9 @@ the two goals weighted by their bounds (E <= 1 everywhere: both met).
 Needs scipy (`pip install -e ".[dev]"`). Usage: .venv/bin/python scripts/fit_exp2poly.py   (about 8 CPU
 minutes; ``--measure-only`` prints the report of the constants in cubicbrdf.coefficients, about 1 minute;
 ``--keep-large`` refits only the n < 2.5 side, from the package's constants; ``--continuous`` holds that
-side equal to the other at n = 2.5. Measured with --keep-large --continuous: the same worst errors, the
-sides meeting, but constants up to 1225 in size whose float32 evaluation in ``from_n`` loses ~1e-5 of
-the lobe, against 67 and ~1e-6 for the independent fit, which the package keeps: the lobe steps by at
-most 0.31 % of the peak at n = 2.5.)
+side equal to the other at n = 2.5 (the package's constants: the same worst errors as independent fits,
+which step by 0.31 % of the peak there; their larger constants, up to 1225, move a float32 evaluation
+of the lobe by 6.1e-7, against 4.5e-8).
 """
 
 from __future__ import annotations

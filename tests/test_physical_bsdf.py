@@ -47,10 +47,10 @@ def test_scale_interpolated_is_close_to_normalization(method, options):
     got = scale_interpolated(n, method, **options)
     want = normalization(n, method, **options)
     err = np.abs(got / want - 1)
-    if method == "exp2poly":  # its two coefficient sets meet at n = 2.5 with a step (c_n by 0.16 %)
-        step = np.abs(np.log2(n / 2.5)) <= 3 / 32  # the 4-point stencil on the 2^(j/32) grid around it
-        assert err[step].max() < 2e-3
-        err = err[~step]
+    if method == "exp2poly":  # its two coefficient sets meet at n = 2.5: c_n is continuous there, not smooth
+        kink = np.abs(np.log2(n / 2.5)) <= 3 / 32  # the 4-point stencil on the 2^(j/32) grid around it
+        assert err[kink].max() < 1e-4
+        err = err[~kink]
     worst = np.max(err)
     assert worst < (2e-6 if method == "cubic" else 3e-8), worst
     drop = scale_interpolated(n, method, drop_in=True, **options)

@@ -419,18 +419,19 @@ EXP2POLY_POLYNOMIALS = (
         (0.5016069285495443, -0.06025185369677418, -4.051578338347905, -5.987843936837456),  # k2
         (0.33791514701123676, 2.152858555772768, 4.314766053899091, 3.8536156237041967),  # k3
     ),
-    (  # n < 2.5: k1, k2, k3, k4
-        (0.9453610797156058, 0.45218755857517795, -0.836229612748535, -1.7285553569787895),  # k1
-        (1.1773929350606682, -7.088567882415945, 24.11484657120166, -5.923064590286369),  # k2
-        (-0.587633185717825, 12.502049506081795, -66.6647816211539, 37.42441897100055),  # k3
-        (0.11194614322932196, 0.7018448760213927, 33.81257907988257, -23.286700812442323),  # k4
+    (  # n < 2.5: k1, k2, k3, k4 (equal to the n >= 2.5 set at n = 2.5, k4 = 0 there)
+        (2.456221517854031, -11.65524447991113, 30.83987506264148, -28.831614401849357),  # k1
+        (-17.159215483808683, 139.85667052136262, -360.33566257495585, 323.01354949937564),  # k2
+        (61.03088823989712, -481.28410762983634, 1225.204229622519, -1067.937837751765),  # k3
+        (-56.50267467178497, 454.39825062506, -1153.186707382793, 992.3118822227045),  # k4
     ),
 )
 """Constants of ``exp2poly``'s k_j, ``p_0 + p_1 s + p_2 s^2 + p_3 s^3`` (Horner's rule in s):
 ``EXP2POLY_POLYNOMIALS[0]`` for n >= :data:`EXP2POLY_SPLIT` (k1, k2, k3),
 ``EXP2POLY_POLYNOMIALS[1]`` below it (k1 .. k4).
 
-Fitted by ``scripts/fit_exp2poly.py``: minimax of the two goals (whole lobe
+Fitted by ``scripts/fit_exp2poly.py`` (the n < 2.5 set with ``--keep-large --continuous``: it meets
+the other set at n = 2.5, so the lobe is continuous in n): minimax of the two goals (whole lobe
 1/255, epicentre relative 0.2 %) held to each exponent's own per-n optimum,
 with k1 + 2 k2 u + 3 k3 u^2 (+ 4 k4 u^3) > 0 on [0, 1] imposed (so the lobe
 rises with x). The Taylor series of x^(n-1) has k_j = 1/j. The error figures
