@@ -1,7 +1,7 @@
 """Cost of each candidate form of x exp2(-t P(t)) on the GPU compilers, beside pow (docs/beyond.md's table).
 
 Every candidate is registered as a throw-away model (its GLSL only) and
-measured by :func:`cubicbrdf.gpu_isa.measure` exactly as the registry's models
+measured by :func:`cubicbrdf.bench.isa.measure` exactly as the registry's models
 are: the GL bench's fragment shader, uniform n (the struct loaded once), 64
 lights; ratio_to_pow is the marginal inverse throughput (AMD, ACO) or
 pipe-bound cycles (NVIDIA sm_90 PTX) over pow's in the same run.
@@ -27,7 +27,7 @@ from typing import NamedTuple
 import numpy as np
 
 import cubicbrdf
-from cubicbrdf.gpu_isa import measure
+from cubicbrdf.bench.isa import measure
 from cubicbrdf.lobes import LobeModel, shader_spec
 from cubicbrdf.lobes.model import unregister
 

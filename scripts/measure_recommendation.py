@@ -7,7 +7,7 @@ For every registered model without a free option:
   log-spaced and every integer up to 80), per n 4001 cosines uniform in x and
   4001 uniform in t = (1 - x)/s over [0, min(1/s, 40)];
 - cost, as a ratio to pow (``exact``) in the same run:
-  ``gpu``: the largest of ``cubicbrdf.gpu_isa``'s ratio_to_pow over gfx1030,
+  ``gpu``: the largest of ``cubicbrdf.bench.isa``'s ratio_to_pow over gfx1030,
   gfx1100 (Mesa RADV ACO, null device) and sm_90 (clang-19 PTX, pipe-bound
   model), fragment shader of ``bench --only gl``, uniform n, 64 lights;
   ``cpu``: the numba kernel's float32 throughput in a ``cubicbrdf bench --only
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 import cubicbrdf
-from cubicbrdf.gpu_isa import measure
+from cubicbrdf.bench.isa import measure
 from cubicbrdf.lobes import get_model, variants
 
 OUT = Path(__file__).resolve().parents[1] / "src" / "cubicbrdf" / "_measured.py"
@@ -68,7 +68,7 @@ def main() -> None:
         "accuracy": {m: accuracy(m) for m in models},
         "cost": {
             "gpu": {"ratio_to_pow": {m: max(gpu[a][m] for a in GPU_ARCHS) for m in models}, "per_arch": gpu,
-                    "source": ("cubicbrdf.gpu_isa: ACO inverse throughput ("
+                    "source": ("cubicbrdf.bench.isa: ACO inverse throughput ("
                                f"{isa['gfx1100']['target']['driver']}, RADV null device) on gfx1030 and gfx1100, "
                                "PTX pipe-bound cycles (clang-19) on sm_90; the GL bench's fragment shader, uniform n, "
                                "64 lights; the largest ratio of the three")},
