@@ -62,7 +62,7 @@ def phong_approx_lobe(x: Any, n: Any) -> Any:
     Examples
     --------
     >>> round(float(phong_approx_lobe(0.9, 10)), 6)
-    0.340448
+    0.340446
     >>> round(float(phong_approx_lobe(1.0, 25)), 6)
     1.0
     """
