@@ -8,6 +8,7 @@ coefficients and tables, and the illumination model they plug into.
 Public objects
 --------------
 - :func:`lobe`, :func:`lobe_derivative`, :data:`LOBE_METHODS`
+- :func:`recommended_method` (which model on a GPU, a CPU, a software rasteriser, by measured cost)
 - :func:`cubic_coefficients`, :func:`cubic_stable_coefficients`,
   :func:`tail_coefficients`, :func:`tail_stable_coefficients`,
   :func:`split_point`, :func:`split_gap`
@@ -58,6 +59,7 @@ _PUBLIC = {
         "rational4_lobe", "schlick_lobe", "sg_lobe", "tail_lobe")},
     "poly8_lobe": ".lobes.poly8", "poly8_support": ".lobes.poly8",
     "brdf": ".physical", "normalization": ".physical", "sample_half_vector": ".physical",
+    "recommended_method": ".recommend",
     "shade": ".shading",
     "coefficient_table": ".tables", "table_row": ".tables",
 }
@@ -72,6 +74,7 @@ if TYPE_CHECKING:  # what type checkers and editors see: the eager imports
                         register_model, schlick_lobe, sg_lobe, shader_spec, tail_lobe)
     from .lobes.poly8 import poly8_lobe, poly8_support
     from .physical import brdf, normalization, sample_half_vector
+    from .recommend import recommended_method
     from .shading import shade
     from .tables import coefficient_table, table_row
 
@@ -134,6 +137,7 @@ __all__ = [
     "power_k_lobe",
     "rational4_coefficients",
     "rational4_lobe",
+    "recommended_method",
     "register_model",
     "roughness_from_exponent",
     "sample_half_vector",
