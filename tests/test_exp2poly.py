@@ -19,7 +19,7 @@ import cubicbrdf
 from cubicbrdf import lobe
 from cubicbrdf.coefficients import EXP2POLY_SPLIT, exp2poly_coefficients, exp2poly_k
 from cubicbrdf.glsl import library_source
-from cubicbrdf.glsl.device import GLLobeEvaluator
+from cubicbrdf.render.evaluator import GLLobeEvaluator
 from cubicbrdf.glsl.in_shader import from_n_library
 from cubicbrdf.recommend import ACCURACY_GOALS, TARGETS, recommended_method
 from cubicbrdf._measured import MEASURED

@@ -22,18 +22,16 @@ import cubicbrdf
 ROOT = Path(cubicbrdf.__file__).parent
 
 LAYERS: list[tuple[str, ...]] = [
-    ("_checks",),
+    ("_checks", "_measured"),              # _measured: the costs recommend() chooses by (data only)
     ("coefficients", "conventions", "geometry"),
     ("tables", "lobes"),                  # the models: numpy only
-    ("kernels", "analysis", "shading"),   # the compiled backend takes the models' coefficients
+    ("kernels", "analysis", "shading", "recommend"),  # the compiled backend takes the models' coefficients
     ("plotting",),
     ("physical",),
     ("glsl", "integrations"),             # code generation from the models' GLSL; Mitsuba
     ("render",),                          # GL devices and the renderers
     ("",),                                # the package itself: the public API
-    ("explorer", "bench", "sass"),
-    ("bench_gpu", "bench_varying_n"),
-    ("gpu_isa",),
+    ("explorer", "bench"),
     ("cli",),
     ("__main__",),
 ]

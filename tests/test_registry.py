@@ -79,7 +79,9 @@ def test_derived_tables_follow_the_registry():
     assert brdf_explorer_models() == BUILT_IN
     assert analysis.EPICENTRE_MODELS == models_tagged("epicentre")
     assert "combined:monomial" in analysis.FLOAT16_MODELS
-    assert cubicbrdf.RECOMMENDED_METHOD == models_tagged("recommended")[0] == "poly8"
+    assert cubicbrdf.RECOMMENDED_METHOD == models_tagged("recommended")[0] == "exp2poly"
+    # the CPU choice by measured cost among the models that meet the accuracy goals
+    assert cubicbrdf.RECOMMENDED_METHOD == cubicbrdf.recommended_method("cpu")
 
 
 def test_one_spelling_of_a_variant_everywhere():

@@ -152,10 +152,10 @@ window.runAll = function (exponents, mapRed) {
   out.defaultModel = patch.DEFAULT_MODEL;
   out.caseErrors = {};
   const attempt = (name, f) => { try { f(); } catch (e) { out.caseErrors[name] = `${e.name}: ${e.message}`; } };
-  // the default export's default model, and poly8 asked for by name
+  // the default export's default model, and the recommended model (exp2poly) asked for by name
   attempt('default', () => {
     out.images.default_25 = render(patch.patchPhongMaterial(phong(25)));
-    out.images.poly8_by_name_25 = render(patch.patchPhongMaterial(phong(25), { model: 'poly8' }));
+    out.images.recommended_by_name_25 = render(patch.patchPhongMaterial(phong(25), { model: 'exp2poly' }));
   });
   // a user's onBeforeCompile set after patching runs and keeps the patch (here: halves the colour)
   const hooked = patch.patchPhongMaterial(phong(100), { model: 'rational4' });
@@ -459,14 +459,14 @@ def test_loud_failures(rendered):
 
 @pytest.mark.slow
 def test_default_export_holds_every_model_and_shades_with_the_recommended_one(rendered):
-    """`export --format threejs` with no --model: every model, DEFAULT_MODEL the recommended one (poly8)."""
+    """`export --format threejs` with no --model: every model, DEFAULT_MODEL the recommended one (exp2poly)."""
     recommended = cubicbrdf.RECOMMENDED_METHOD
     assert "default" not in rendered["caseErrors"], rendered["caseErrors"]
     assert rendered["defaultModel"] == recommended
     assert rendered["models"] == [name for name, m in cubicbrdf.LOBE_METHODS.items() if m.shader().from_n]
     predicted, tolerance, mask = _predicted_and_tolerance(rendered, recommended, 25.0, "stock_25")
-    assert np.abs(predicted).max() > 1e-4  # poly8 differs measurably from pow at n = 25
-    for key in ("default_25", "poly8_by_name_25"):
+    assert np.abs(predicted).max() > 1e-4  # the recommended lobe differs measurably from pow at n = 25
+    for key in ("default_25", "recommended_by_name_25"):
         difference = (rendered["images"][key] - rendered["images"]["stock_25"])[..., :3]
         assert np.all(np.abs(difference[mask] - predicted) <= tolerance), key
     combined, _, _ = _predicted_and_tolerance(rendered, "combined", 25.0, "stock_25")

@@ -9,11 +9,12 @@ one FMA x R - R), one exp2 and one multiply per value; no branch.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..coefficients import exp2poly_coefficients
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import exp2poly as exp2poly_from_n
+from ._loops import element_loops, uniform_loops
 
 
 FLOAT32_FROM_N = True
@@ -26,28 +27,13 @@ def _exp2poly(x, c0, c1, c2, c3):
     return x * np.exp2((x - type(x)(1)) * r)  # x - 1 exact for x >= 1/2: one rounding, as the FMA x r - r
 
 
-@njit(**JIT)
-def kernel(x, out, serial, c0, c1, c2, c3):
-    if serial:
-        for i in range(x.size):
-            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _exp2poly(clamp(x[i]), at(c0, i), at(c1, i), at(c2, i), at(c3, i))
+@njit(inline="always")
+def _from_n(n, like):
+    return exp2poly_from_n(type(like)(n))
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            c0, c1, c2, c3 = exp2poly_from_n(type(xi)(n[i]))
-            out[i] = _exp2poly(xi, c0, c1, c2, c3)
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            c0, c1, c2, c3 = exp2poly_from_n(type(xi)(n[i]))
-            out[i] = _exp2poly(xi, c0, c1, c2, c3)
+kernel = uniform_loops(_exp2poly)
+element_kernel = element_loops(_exp2poly, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

@@ -3,11 +3,12 @@ r"""Compiled Unreal ``PhongApprox`` lobe :math:`e^{(n + 0.775)(x - 1)}` (see :mo
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..lobes.karis2014 import PHONG_APPROX_OFFSET
-from ._common import JIT, at, clamp, launch, launch_elements
+from ._common import launch, launch_elements
 from ._from_n import cast
+from ._loops import element_loops, uniform_loops
 
 
 @njit(inline="always")
@@ -15,26 +16,14 @@ def _phong_approx(x, minus_rate):
     return np.exp(minus_rate * (type(x)(1) - x))
 
 
-@njit(**JIT)
-def kernel(x, out, serial, minus_rate):
-    if serial:
-        for i in range(x.size):
-            out[i] = _phong_approx(clamp(x[i]), at(minus_rate, i))
-    else:
-        for i in prange(x.size):
-            out[i] = _phong_approx(clamp(x[i]), at(minus_rate, i))
+@njit(inline="always")
+def _from_n(n, like):
+    """-(n + 0.775), cast as on the host."""
+    return (cast(-(n + PHONG_APPROX_OFFSET), like),)
 
 
-@njit(**JIT)
-def element_kernel(x, n, out, serial):
-    if serial:
-        for i in range(x.size):
-            xi = clamp(x[i])
-            out[i] = _phong_approx(xi, cast(-(n[i] + PHONG_APPROX_OFFSET), xi))
-    else:
-        for i in prange(x.size):
-            xi = clamp(x[i])
-            out[i] = _phong_approx(xi, cast(-(n[i] + PHONG_APPROX_OFFSET), xi))
+kernel = uniform_loops(_phong_approx)
+element_kernel = element_loops(_phong_approx, _from_n)
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:

@@ -117,7 +117,7 @@ MODEL = LobeModel(
     shaders={"": shader_spec("cubicbrdf_exp2poly", "CubicbrdfExp2poly", lambda n, **_: exp2poly_coefficients(n),
                              Exp2poly, "cubicbrdf_exp2poly_from_n")},
     glsl="exp2poly", kernel="exp2poly",
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
     colours={"": "mediumvioletred"},
     order=77,
 )

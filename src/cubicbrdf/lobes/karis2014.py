@@ -100,7 +100,7 @@ MODEL = LobeModel(
                              PhongApprox, "cubicbrdf_phong_approx_from_n")},
     glsl="phong_approx", kernel="karis2014",
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
-    colours={"": "goldenrod"},
+    colours={"": "chocolate"},
     exact_at_one=False,
     order=31,
 )

@@ -158,7 +158,7 @@ MODEL = LobeModel(
     shaders={"": shader_spec("cubicbrdf_poly8", "CubicbrdfPoly8", lambda n, **_: poly8_coefficients(n),
                              Poly8, "cubicbrdf_poly8_from_n", support="cubicbrdf_poly8_support")},
     glsl="poly8", kernel="poly8",
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "darkcyan"},
     order=75,
 )
