@@ -348,7 +348,7 @@ def test_every_model_in_webgpu_matches_numpy(gpu):
     result, x, n, values = _run(gpu, export_source("all", "wgsl"))
     assert result["messages"] == [] and result["error"] is None, result
     errors = _errors(x, n, values)
-    assert all(ok for _, ok in errors.values()), errors
+    assert all(ok for _, ok in errors.values()), {k: e for k, (e, ok) in errors.items() if not ok}
     assert gpu.errors == []
 
 

@@ -56,7 +56,7 @@ def _c_header(body: str, keys: list[str]) -> str:
         + "static inline float cubicbrdf_clampf(float x, float lo, float hi) {\n"
         + "    return x < lo ? lo : (x > hi ? hi : x);  /* NaN passes through, as in numpy */\n}\n\n"
         + "static inline float cubicbrdf_mixf(float a, float b, float t) {\n"
-        + "    return fmaf(t, b - a, a);  /* GLSL mix, one rounding (exp2poly's (x - 1) R as x R - R) */\n}\n\n"
+        + "    return fmaf(t, b - a, a);  /* GLSL mix, one rounding */\n}\n\n"
         + body
         + "\n\n#endif /* CUBICBRDF_H */\n"
     )
