@@ -132,6 +132,19 @@ def _monomial_shader(n: Any, **_: Any) -> CubicMonomialShader:
     return CubicMonomialShader(a, b, c)
 
 
+def _kinks(n: np.ndarray, **_: Any) -> np.ndarray:
+    r"""The zeros in (0, 1) of the cubic, where :math:`\max(f, 0)` has a corner (NaN where there is none).
+
+    :math:`f = x (1 + t (H_1 + t H_2))`, :math:`t = u/s`, is 0 where
+    :math:`H_2 t^2 + H_1 t + 1 = 0`: the dip below zero for n near 2.6.
+    """
+    inv_s, h1, h2 = cubic_stable_coefficients(n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        disc = np.sqrt(h1 * h1 - 4 * h2)
+        roots = np.stack([(-h1 - disc) / (2 * h2), (-h1 + disc) / (2 * h2)], axis=-1) / inv_s[..., None]
+    return np.where((roots > 0) & (roots < 1), roots, np.nan)
+
+
 MODEL = LobeModel(
     "cubic", _value, _derivative, "cubic (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
     shaders={
@@ -143,4 +156,5 @@ MODEL = LobeModel(
     glsl="cubic", options={"form": "stable"}, kernel="cubic",
     tags=frozenset({"demo", "epicentre", "float16", "paper", "whole_lobe"}), colours={"": "tab:orange"},
     order=40,
+    kinks=_kinks,
 )

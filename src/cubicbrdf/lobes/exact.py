@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import ClosedFormSampler, LobeModel, shader_spec
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
@@ -81,10 +81,37 @@ def exact_coefficients(n: Any, **_: Any) -> Exact:
     return Exact(np.asarray(n, dtype=np.float64))
 
 
+# -- as a microfacet distribution (cubicbrdf.physical): everything in closed form -------------------------
+
+def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
+    r""":math:`\int_0^1 x^n\,x\,dx = 1/(n + 2)`."""
+    return 1.0 / (n + 2.0)
+
+
+def _normalization(n: np.ndarray, **_: Any) -> np.ndarray:
+    r""":math:`c_n = (n + 2)/(2\pi)`, rounded once (not :math:`1 / (2\pi \cdot 1/(n+2))`, rounded twice)."""
+    return (n + 2.0) / (2.0 * np.pi)
+
+
+def _inverse_cdf(xi: np.ndarray, n: np.ndarray, **_: Any) -> np.ndarray:
+    r"""The mass of :math:`N\cdot H > \mu` is :math:`1 - \mu^{n+2}`: :math:`u = 1 - (1 - \xi)^{1/(n+2)}`, via expm1/log1p."""
+    with np.errstate(divide="ignore"):
+        return -np.expm1(np.log1p(-xi) / (n + 2))
+
+
+def _half_vector_pdf(mu: np.ndarray, n: np.ndarray, **_: Any) -> np.ndarray:
+    r""":math:`D(h)(N\cdot H) = (n + 2)/(2\pi)\,\mu^{n+1}` per solid angle."""
+    with np.errstate(under="ignore"):
+        return (n + 2) / (2 * np.pi) * mu ** (n + 1)
+
+
 MODEL = LobeModel(
     "exact", _value, _derivative, "exact x^n", "Phong 1975 / Blinn 1977",
     shaders={"": shader_spec("cubicbrdf_exact", "CubicbrdfExact", exact_coefficients, Exact, "cubicbrdf_exact_from_n")},
     glsl="exact", kernel="exact", tags=frozenset({"demo", "float16", "reference"}),
     colours={"": "black"},
     order=0,
+    closed_form_moment=_moment,
+    closed_form_normalization=_normalization,
+    closed_form_sampler=ClosedFormSampler(_inverse_cdf, _half_vector_pdf),
 )

@@ -77,6 +77,19 @@ def sg_coefficients(n: Any, **_: Any) -> Sg:
     return Sg(np.asarray(n, dtype=np.float64) / np.log(2.0))
 
 
+def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
+    r"""Its first moment as a microfacet distribution, in closed form for every n.
+
+    .. math:: \int_0^1 e^{-n(1-x)}\,x\,dx = \frac{1 - e^{-n}}{n} - \frac{1 - (1 + n) e^{-n}}{n^2}
+              = \frac{1 - e^{-n}}{n}\Big(1 - \frac1n\Big) + \frac{e^{-n}}{n},
+
+    the last form with ``expm1``: two non-negative terms (no cancellation), and
+    no :math:`n^2`, which overflows from n = 1.3e154.
+    """
+    a = -np.expm1(-n)  # 1 - e^-n
+    return a / n * (1 - 1 / n) + np.exp(-n) / n
+
+
 MODEL = LobeModel(
     "sg", _value, _derivative, "spherical Gaussian", "Lagarde 2012",
     shaders={"": shader_spec("cubicbrdf_sg", "CubicbrdfSg", sg_coefficients, Sg, "cubicbrdf_sg_from_n")},
@@ -84,4 +97,5 @@ MODEL = LobeModel(
     colours={"": "tab:purple"},
     exact_at_one=False,
     order=30,
+    closed_form_moment=_moment,
 )

@@ -15,7 +15,13 @@ A model's module (``lobes/<model>.py``) declares everything about it once, as
 - ``kernel``: the compiled kernel (a module of :mod:`cubicbrdf.kernels`, or
   an importable module, or None with ``kernel_reason``);
 - ``reference``, ``label``, ``colour``, and ``tags`` that say where it
-  belongs (:data:`TAGS`).
+  belongs (:data:`TAGS`);
+- what :mod:`cubicbrdf.physical` may rely on: ``kinks`` (where the lobe is
+  not smooth, for the quadrature's panels), ``closed_form_moment`` and
+  ``closed_form_normalization`` (its normalisation without quadrature), and
+  ``closed_form_sampler`` (its half vectors drawn by an exact inverse CDF
+  instead of a table). A model that declares none of them is still
+  normalised, sampled and integrated, by quadrature and tables.
 
 Everything else (the lobe dispatcher, shader tables, the analysis' model
 sets, the plots, the demo table, the exports' ``all``, BRDF Explorer's model
@@ -42,6 +48,7 @@ __all__ = [
     "NAME_PATTERN",
     "RESERVED_NAMES",
     "TAGS",
+    "ClosedFormSampler",
     "LobeModel",
     "ShaderSpec",
     "check_model_name",
@@ -101,8 +108,41 @@ class ShaderSpec:
 
 
 @dataclass(frozen=True)
+class ClosedFormSampler:
+    r"""A lobe's half-vector distribution inverted in closed form (``LobeModel.closed_form_sampler``).
+
+    The target density of a half vector, per solid angle, is
+    :math:`D(h)(N\cdot H) = c_n \max(f(N\cdot H), 0)\,N\cdot H` with a uniform
+    azimuth (:mod:`cubicbrdf.physical.sampling`); both functions take the
+    model's resolved options as keywords and work on float64 arrays that
+    broadcast.
+
+    Attributes
+    ----------
+    inverse_cdf : callable
+        ``inverse_cdf(xi, n, **options)`` -> :math:`u = 1 - N\cdot H` for
+        uniform ``xi`` in [0, 1): the mass of the half vectors with
+        :math:`1 - N\cdot H < u` is ``xi``.
+    pdf : callable
+        ``pdf(mu, n, **options)`` -> the density per solid angle at
+        :math:`N\cdot H` = ``mu`` in [0, 1], exactly what ``inverse_cdf``
+        draws.
+
+    Examples
+    --------
+    >>> from cubicbrdf.lobes import LOBE_METHODS
+    >>> sampler = LOBE_METHODS["exact"].closed_form_sampler
+    >>> float(sampler.inverse_cdf(0.0, 25.0)), round(float(sampler.pdf(1.0, 25.0)), 4)
+    (0.0, 4.2972)
+    """
+
+    inverse_cdf: Callable[..., Any]
+    pdf: Callable[..., Any]
+
+
+@dataclass(frozen=True)
 class LobeModel:
-    """One lobe model: its evaluators, options, shader forms, kernel, references and tags.
+    r"""One lobe model: its evaluators, options, shader forms, kernel, references and tags.
 
     Attributes
     ----------
@@ -138,6 +178,30 @@ class LobeModel:
     order : float
         Its place in the registry (and so in tables, menus and figures); the
         package's own modules are discovered and registered in this order.
+    kinks : callable or None
+        ``kinks(n, **resolved_options)`` -> float64 array of shape
+        ``n.shape + (K,)``: the gaps :math:`u = 1 - x` in (0, 1) where
+        :math:`\max(f, 0)` is not smooth (the end of its support, a zero of
+        f, a jump of a derivative), NaN where one of the K does not exist at
+        that n. :mod:`cubicbrdf.physical` puts panel breaks there, graded
+        towards them. Not needed for u = 0, u = 1 and the lobe's scale
+        :math:`u = s = 1 - 0.5^{1/n}` (the paper's split point), which every
+        panel set holds already. None: smooth on (0, 1) but for those.
+    closed_form_moment : callable or None
+        ``closed_form_moment(n, **resolved_options)`` -> the lobe's first
+        moment :math:`I(n) = \int_0^1 \max(f(x), 0)\,x\,dx` in float64, for
+        every valid n (no quadrature, no upper limit on n). None: integrated
+        by quadrature (``cubicbrdf.physical.hemisphere_moment``).
+    closed_form_normalization : callable or None
+        ``closed_form_normalization(n, **resolved_options)`` -> the
+        normalisation :math:`c_n = 1 / (2\pi I(n))` of the lobe as a
+        microfacet distribution, computed directly (``exact``'s
+        :math:`(n + 2)/(2\pi)`, rounded once). None: :math:`1 / (2\pi I(n))`
+        from ``closed_form_moment`` or quadrature.
+    closed_form_sampler : ClosedFormSampler or None
+        Its half vectors drawn by an exact inverse CDF
+        (``cubicbrdf.physical.sampling_kind`` says ``"closed form"``); None:
+        by a tabulated inverse CDF (``"table"``).
     """
 
     name: str
@@ -157,6 +221,10 @@ class LobeModel:
     tags: frozenset[str] = frozenset()
     colours: Mapping[str, str] = field(default_factory=lambda: {"": "tab:gray"})
     order: float = 100.0
+    kinks: Callable[..., Any] | None = None
+    closed_form_moment: Callable[..., Any] | None = None
+    closed_form_normalization: Callable[..., Any] | None = None
+    closed_form_sampler: ClosedFormSampler | None = None
 
     def __post_init__(self) -> None:
         unknown = set(self.tags) - set(TAGS)
@@ -166,6 +234,13 @@ class LobeModel:
             raise ValueError(f"model {self.name!r}: no kernel and no kernel_reason saying why")
         if not self.shaders:
             raise ValueError(f"model {self.name!r} declares no shader function")
+        for what in ("kinks", "closed_form_moment", "closed_form_normalization"):
+            if getattr(self, what) is not None and not callable(getattr(self, what)):
+                raise TypeError(f"model {self.name!r}: {what} must be callable or None, got "
+                                f"{type(getattr(self, what)).__name__}")
+        if self.closed_form_sampler is not None and not isinstance(self.closed_form_sampler, ClosedFormSampler):
+            raise TypeError(f"model {self.name!r}: closed_form_sampler must be a ClosedFormSampler or None, got "
+                            f"{type(self.closed_form_sampler).__name__}")
         object.__setattr__(self, "tags", frozenset(self.tags))
 
     @property

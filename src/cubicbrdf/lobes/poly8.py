@@ -153,6 +153,12 @@ def poly8_support(n: Any) -> Any:
     return lo[()] if lo.ndim == 0 else lo
 
 
+def _kinks(n: np.ndarray, **_: Any) -> np.ndarray:
+    """Where the lobe ends: u = 1 - :func:`poly8_support` (NaN where it is > 0 on all of (0, 1])."""
+    x0 = np.asarray(poly8_support(n), dtype=np.float64)
+    return np.where(x0 > 0, 1 - x0, np.nan)[..., None]
+
+
 MODEL = LobeModel(
     "poly8", _value, _derivative, "x max(0,P(t))^8, division-free", "cubicbrdf (scripts/fit_poly8.py)",
     shaders={"": shader_spec("cubicbrdf_poly8", "CubicbrdfPoly8", lambda n, **_: poly8_coefficients(n),
@@ -161,4 +167,5 @@ MODEL = LobeModel(
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
     colours={"": "darkcyan"},
     order=75,
+    kinks=_kinks,
 )

@@ -165,12 +165,23 @@ def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     return finish(zero_outside(x, _derivative(xa, n, k)), scalar)
 
 
+def _kinks(n: np.ndarray, k: float = DEFAULT_K, **_: Any) -> np.ndarray:
+    r"""Where the lobe ends: :math:`\cos^k(c\theta)` reaches 0 at :math:`c\theta = \pi/2`, and is 0 beyond.
+
+    :math:`u = 1 - \cos(\pi / 2c) = 2\sin^2(\pi / 4c)`, inside (0, 1) for c > 1; NaN (no end) otherwise.
+    """
+    c = np.sqrt(n / k)
+    with np.errstate(divide="ignore"):
+        u = 2 * np.sin(np.pi / (4 * c)) ** 2
+    return np.where(c > 1, u, np.nan)[..., None]
+
+
 def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str, order: float) -> LobeModel:
     return LobeModel(
         name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
         shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
         glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
-        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour}, order=order,
+        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour}, order=order, kinks=_kinks,
     )
 
 

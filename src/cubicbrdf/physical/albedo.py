@@ -36,7 +36,7 @@ import numpy as np
 from .._checks import _real_array, as_exponent
 from ..coefficients import split_gap
 from ..lobes import model_key, resolve_model, variants
-from .normalization import _KINKS, _gauss_legendre, _panels, normalization
+from .normalization import _gauss_legendre, _panels, normalization
 
 __all__ = ["FurnaceResult", "directional_albedo", "furnace"]
 
@@ -45,7 +45,7 @@ _PHI_NODES = 16
 
 def _u_nodes(model, n: float, options: dict) -> tuple[np.ndarray, np.ndarray]:
     """Quadrature nodes and weights in u = 1 - N.H for one exponent."""
-    kinks_of = _KINKS.get(model.value)
+    kinks_of = model.kinks
     na = np.array([n])
     breaks = _panels(split_gap(na), None if kinks_of is None else kinks_of(na, **options))[0]
     nodes, weights = _gauss_legendre(16)

@@ -43,8 +43,7 @@ import numpy as np
 from .._checks import as_exponent, check_choice
 from ..lobes import lobe, resolve_model
 from .microfacet import fresnel_schlick, reflectance, scale, vcavity_term
-from ..lobes.exact import _value as _exact_value
-from .normalization import _CLOSED_FORMS, MAX_QUADRATURE_N
+from .normalization import MAX_QUADRATURE_N, has_closed_form
 from .sampling import STEPS_PER_OCTAVE, half_vector_pdf, sample_half_vector
 
 __all__ = ["LocalBSDF", "scale_interpolated"]
@@ -59,7 +58,8 @@ def _scale_grid(method: str, options_key: tuple, drop_in: bool, top: int) -> np.
 def scale_interpolated(n: Any, method: str = "exact", *, drop_in: bool = False, **options: Any) -> np.ndarray:
     r""":math:`c_n` for many exponents at once: 4-point Lagrange interpolation of :math:`\ln c` in :math:`\log_2 n`.
 
-    Closed forms (``exact``, ``sg``, ``drop_in=True``) are evaluated as such.
+    Closed forms (a model that declares one, as ``exact`` and ``sg``;
+    ``drop_in=True``) are evaluated as such.
     Otherwise the nodes are the sampling grid :math:`n_j = 2^{j/32}` (computed once
     per model); measured on n in [1, 1e4]: within 3e-8 relative of
     :func:`~cubicbrdf.physical.normalization` for every registered model but
@@ -77,7 +77,7 @@ def scale_interpolated(n: Any, method: str = "exact", *, drop_in: bool = False, 
     """
     model, _ = resolve_model(method, options)
     na = as_exponent(n)
-    if drop_in or model.value in _CLOSED_FORMS or model.value is _exact_value:  # closed forms: exact, cheap
+    if drop_in or has_closed_form(model):  # closed forms: exact, cheap
         return scale(na, method, drop_in=drop_in, **options)
     if np.any(na > MAX_QUADRATURE_N):
         raise ValueError(f"n must be <= {MAX_QUADRATURE_N:g} here, got {float(np.max(na))!r}")

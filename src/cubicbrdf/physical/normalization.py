@@ -15,20 +15,21 @@ For Blinn-Phong, :math:`f = x^n`, this is the classic
 the paper's cubic piece used on its own, which dips to -0.0033 for n near
 2.6 below its zone; the ``max(., 0)`` is only ever active there.
 
-How :math:`I(n) = \int_0^1 \max(f(x),0)\,x\,dx` is found:
+How :math:`I(n) = \int_0^1 \max(f(x),0)\,x\,dx` is found, from what the
+model declares (:class:`~cubicbrdf.lobes.LobeModel`):
 
-- ``exact``: :math:`1/(n+2)`; ``sg`` (:math:`e^{-n(1-x)}`): its closed form
-  :math:`\big(1 - e^{-n}\big)/n - \big(1 - (1 + n) e^{-n}\big)/n^2`,
-  computed as :math:`\frac{1 - e^{-n}}{n}\big(1 - \frac1n\big) + \frac{e^{-n}}{n}` with ``expm1``
-  (two non-negative terms: no cancellation, and no :math:`n^2` to overflow up to float64's largest n);
+- a model with ``closed_form_moment`` (``exact``: :math:`1/(n+2)`; ``sg``,
+  :math:`e^{-n(1-x)}`: see :mod:`cubicbrdf.lobes.lagarde2012`) uses it, and
+  one with ``closed_form_normalization`` (``exact``: :math:`(n + 2)/(2\pi)`)
+  gives :math:`c_n` from it directly;
 - every other model, including one registered from outside: composite
   Gauss-Legendre quadrature of the model's own float64 ``value`` in
   :math:`u = 1 - x`, on panels that follow the lobe's scale
-  :math:`s = 1 - 0.5^{1/n}` (breaks at :math:`u = s\,2^{j/2}`), with the
-  points where a package lobe is not smooth as extra breaks, graded
-  geometrically towards them (the paper's split point u = s; power-k's
-  cut-off; poly8's support; the cubic's zeros; x = 0, where x^n is not
-  smooth for fractional n). Checked against
+  :math:`s = 1 - 0.5^{1/n}` (breaks at :math:`u = s\,2^{j/2}`, so also at
+  the paper's split point u = s; graded towards x = 0, where x^n is not
+  smooth for fractional n), with the model's declared ``kinks`` as extra
+  breaks, graded geometrically towards them (power-k's cut-off; poly8's
+  support; the cubic's zeros). Checked against
   independent 50-digit mpmath integrals to 1e-9 relative
   (tests/test_physical_normalization.py).
 
@@ -41,20 +42,14 @@ ValueError naming n beyond it. The closed forms take every valid n.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from functools import cache
 from typing import Any
 
 import numpy as np
 
 from .._checks import as_exponent
-from ..coefficients import cubic_stable_coefficients, split_gap
-from ..lobes import exact as _exact
-from ..lobes import lagarde2012 as _sg
+from ..coefficients import split_gap
 from ..lobes import resolve_model
-from ..lobes import cubic as _cubic
-from ..lobes import poly8 as _poly8
-from ..lobes import power_k as _power_k
 from ..lobes.model import LobeModel
 
 __all__ = ["MAX_QUADRATURE_N", "hemisphere_moment", "normalization"]
@@ -71,53 +66,9 @@ def _gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(order)
 
 
-# -- closed forms of I(n) = int_0^1 f(x) x dx, keyed by the lobe's value function ------------------
-
-def _exact_moment(n: np.ndarray, **_: Any) -> np.ndarray:
-    return 1.0 / (n + 2.0)
-
-
-def _sg_moment(n: np.ndarray, **_: Any) -> np.ndarray:
-    a = -np.expm1(-n)  # 1 - e^-n
-    # (a/n)(1 - 1/n) + e^-n/n: both terms >= 0 (no cancellation) and no n^2, which overflows from n = 1.3e154
-    return a / n * (1 - 1 / n) + np.exp(-n) / n
-
-
-_CLOSED_FORMS: dict[Callable[..., Any], Callable[..., np.ndarray]] = {
-    _exact._value: _exact_moment,
-    _sg._value: _sg_moment,
-}
-
-
-# -- points u = 1 - x where a lobe is not smooth (NaN: none), keyed by its value function ------------
-
-def _power_k_kinks(n: np.ndarray, k: float = _power_k.DEFAULT_K, **_: Any) -> np.ndarray:
-    # cos^k(c theta) ends at c theta = pi/2: u = 1 - cos(pi / 2c) = 2 sin^2(pi / 4c), inside (0, 1) for c > 1
-    c = np.sqrt(n / k)
-    with np.errstate(divide="ignore"):
-        u = 2 * np.sin(np.pi / (4 * c)) ** 2
-    return np.where(c > 1, u, np.nan)[..., None]
-
-
-def _poly8_kinks(n: np.ndarray, **_: Any) -> np.ndarray:
-    x0 = np.asarray(_poly8.poly8_support(n), dtype=np.float64)
-    return np.where(x0 > 0, 1 - x0, np.nan)[..., None]
-
-
-def _cubic_kinks(n: np.ndarray, **_: Any) -> np.ndarray:
-    # max(f, 0): the cubic x (1 + t (H1 + t H2)), t = u/s, is 0 where H2 t^2 + H1 t + 1 = 0
-    inv_s, h1, h2 = cubic_stable_coefficients(n)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        disc = np.sqrt(h1 * h1 - 4 * h2)
-        roots = np.stack([(-h1 - disc) / (2 * h2), (-h1 + disc) / (2 * h2)], axis=-1) / inv_s[..., None]
-    return np.where((roots > 0) & (roots < 1), roots, np.nan)
-
-
-_KINKS: dict[Callable[..., Any], Callable[..., np.ndarray]] = {
-    _power_k._value: _power_k_kinks,
-    _poly8._value: _poly8_kinks,
-    _cubic._value: _cubic_kinks,
-}
+def has_closed_form(model: LobeModel) -> bool:
+    """Whether ``model`` declares its normalisation in closed form (every n, no quadrature, no table)."""
+    return model.closed_form_moment is not None or model.closed_form_normalization is not None
 
 
 def _panels(s: np.ndarray, kinks: np.ndarray | None) -> np.ndarray:
@@ -138,7 +89,7 @@ def _panels(s: np.ndarray, kinks: np.ndarray | None) -> np.ndarray:
 
 
 def _quadrature_moment(model: LobeModel, n: np.ndarray, options: dict[str, Any]) -> np.ndarray:
-    kinks_of = _KINKS.get(model.value)
+    kinks_of = model.kinks
     nodes, weights = _gauss_legendre(_GL_ORDER)
     out = np.empty(n.size)
     flat = n.reshape(-1)
@@ -185,9 +136,10 @@ def hemisphere_moment(n: Any, method: str = "exact", **options: Any) -> Any:
     """
     model, resolved = resolve_model(method, options)
     na = as_exponent(n)
-    closed = _CLOSED_FORMS.get(model.value)
-    if closed is not None:
-        out = closed(na, **resolved)
+    if model.closed_form_moment is not None:
+        out = model.closed_form_moment(na, **resolved)
+    elif model.closed_form_normalization is not None:
+        out = 1.0 / (2.0 * np.pi * np.asarray(model.closed_form_normalization(na, **resolved), dtype=np.float64))
     else:
         if np.any(na > MAX_QUADRATURE_N):
             bad = float(np.max(na))
@@ -204,8 +156,8 @@ def normalization(n: Any, method: str = "exact", **options: Any) -> Any:
     .. math:: c_n = \Big(2\pi \int_0^1 \max(f(x), 0)\,x\,dx\Big)^{-1},
               \qquad \int_{\Omega^+} D(h)\,(N\cdot H)\,d\omega_h = 1 ,
 
-    :math:`(n + 2)/(2\pi)` for the exact Blinn-Phong lobe. Closed forms for
-    ``exact`` and ``sg``, otherwise Gauss-Legendre quadrature of the model's
+    :math:`(n + 2)/(2\pi)` for the exact Blinn-Phong lobe. Closed forms where
+    the model declares one (``exact``, ``sg``), otherwise Gauss-Legendre quadrature of the model's
     own float64 lobe to better than 1e-9 relative (module docstring).
     Vectorised over n: about 1 ms per 256 exponents.
 
@@ -241,8 +193,8 @@ def normalization(n: Any, method: str = "exact", **options: Any) -> Any:
     >>> np.round(normalization([5.0, 100.0], "combined") / normalization([5.0, 100.0]), 4)
     array([0.8859, 0.4697])
     """
-    model, _ = resolve_model(method, options)
-    if model.value is _exact._value:  # the closed form itself, not 1 / (2 pi / (n + 2)) rounded twice
-        out = (as_exponent(n) + 2.0) / (2.0 * np.pi)
+    model, resolved = resolve_model(method, options)
+    if model.closed_form_normalization is not None:  # the closed form itself, not 1 / (2 pi I(n)) rounded twice
+        out = np.asarray(model.closed_form_normalization(as_exponent(n), **resolved), dtype=np.float64)
         return out[()] if out.ndim == 0 else out
     return 1.0 / (2.0 * np.pi * hemisphere_moment(n, method, **options))

@@ -5,9 +5,11 @@ The target density of a half vector h (per solid angle, z the normal) is
 (:mod:`cubicbrdf.physical.normalization`); in :math:`u = 1 - N\cdot H` it is
 :math:`2\pi c_n \max(f(1 - u), 0)(1 - u)`, and the azimuth is uniform.
 
-- ``exact`` (:math:`x^n`) inverts its CDF in closed form:
-  :math:`N\cdot H = \xi_1^{1/(n+2)}` (computed as
-  :math:`u = -\mathrm{expm1}(\ln \xi_1 / (n + 2))`), with the pdf
+- A model that declares a ``closed_form_sampler``
+  (:class:`~cubicbrdf.lobes.model.ClosedFormSampler`) is sampled by it:
+  ``exact`` (:math:`x^n`) inverts its CDF as
+  :math:`N\cdot H = (1 - \xi_1)^{1/(n+2)}` (computed as
+  :math:`u = -\mathrm{expm1}(\mathrm{log1p}(-\xi_1) / (n + 2))`), with the pdf
   :math:`(n+2)/(2\pi)\,(N\cdot H)^{n+1}`, exactly D(h)(N.H).
 - Every other model has no closed-form inverse: its CDF mixes a polynomial
   with logarithms (schlick, the paper's tail and combined lobe, sg's
@@ -53,7 +55,6 @@ import numpy as np
 
 from .._checks import _real_array, as_exponent, check_shapes
 from ..coefficients import split_gap
-from ..lobes import exact as _exact
 from ..lobes import model_key, resolve_model
 from ..lobes.model import version
 from .normalization import MAX_QUADRATURE_N
@@ -70,7 +71,7 @@ _CELL_NODES = 8
 
 
 def sampling_kind(method: str = "exact", **options: Any) -> str:
-    """``"closed form"`` for a model whose CDF is inverted exactly, ``"table"`` for the tabulated inverse CDF.
+    """``"closed form"`` for a model that declares a ``closed_form_sampler``, ``"table"`` for the tabulated inverse CDF.
 
     Examples
     --------
@@ -78,7 +79,7 @@ def sampling_kind(method: str = "exact", **options: Any) -> str:
     ('closed form', 'table')
     """
     model, _ = resolve_model(method, options)
-    return "closed form" if model.value is _exact._value else "table"
+    return "table" if model.closed_form_sampler is None else "closed form"
 
 
 def _on_the_cosine_grid(u: np.ndarray) -> np.ndarray:
@@ -200,8 +201,9 @@ def _edge(i: np.ndarray, n: np.ndarray) -> np.ndarray:
 def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any) -> Any:
     r"""The density (per solid angle) with which :func:`sample_half_vector` draws a half vector.
 
-    :math:`(n + 2)/(2\pi)(N\cdot H)^{n+1}` for ``exact``; for the other
-    models the tabulated density (module docstring), which follows
+    The declared closed-form sampler's pdf (``exact``:
+    :math:`(n + 2)/(2\pi)(N\cdot H)^{n+1}`); for the other models the
+    tabulated density (module docstring), which follows
     :math:`D(h)(N\cdot H)`. 0 for :math:`N\cdot H \le 0` and for a NaN
     :math:`N\cdot H` (for every model alike: no half vector is drawn there).
 
@@ -230,14 +232,13 @@ def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any)
     model, resolved = resolve_model(method, options)
     x = _real_array(n_dot_h, "n_dot_h")
     dtype = np.result_type(x, np.float32)
-    tabulated = model.value is not _exact._value
-    na = _check_n(n, model.name, tabulated)
+    sampler = model.closed_form_sampler
+    na = _check_n(n, model.name, sampler is None)
     check_shapes(("n_dot_h", x), ("n", na))
     above = x > 0  # False for NaN too
     mu = np.where(above, np.clip(x.astype(np.float64), 0, 1), 1.0)
-    if not tabulated:
-        with np.errstate(under="ignore"):
-            out = (na + 2) / (2 * np.pi) * mu ** (na + 1)
+    if sampler is not None:
+        out = sampler.pdf(mu, na, **resolved)
     else:
         out = _table_pdf_u(1 - mu, na, _tables_for(method, options)) / (2 * np.pi)
     out = np.where(above, out, 0).astype(dtype)
@@ -286,13 +287,12 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
         if np.any(bad):
             raise ValueError(f"{name} must lie in [0, 1), got {float(arr[bad].flat[0] if arr.ndim else arr)!r}")
     dtype = np.result_type(a, b, 1.0)
-    tabulated = model.value is not _exact._value
-    na = _check_n(n, model.name, tabulated)
+    sampler = model.closed_form_sampler
+    na = _check_n(n, model.name, sampler is None)
     check_shapes(("u1", a), ("u2", b), ("n", na))
     a64, b64, n64 = np.broadcast_arrays(a.astype(np.float64), b.astype(np.float64), na)
-    if not tabulated:
-        with np.errstate(divide="ignore"):
-            u = -np.expm1(np.log1p(-a64) / (n64 + 2))  # N.H = (1 - u1)^(1/(n+2))
+    if sampler is not None:
+        u = sampler.inverse_cdf(a64, n64, **resolved)
     else:
         u = _sample_table(a64, n64, _tables_for(method, options))
     mu = 1 - u
