@@ -59,3 +59,15 @@ def test_bad_cos_theta():
         directional_albedo(25.0, "exact", 0.0)
     with pytest.raises(ValueError, match="n must be"):
         directional_albedo(0.5, "exact", 1.0)
+
+
+@pytest.mark.parametrize("form", ["stable", "monomial"])
+def test_the_cubic_at_n_2_is_blinn_phongs_x_squared(form):
+    """At n = 2 the paper's cubic is x^2 (its H2 is rounding noise, -2.8e-17): the same c_n and albedo as exact.
+
+    A zero of the cubic found by a cancelling quadratic formula once put a spurious panel break at u = 0.879, and
+    the albedo at cos 0.1 came out 9.4e-6 relative below exact's."""
+    cos_v = np.array([1.0, 0.5, 0.1])
+    np.testing.assert_allclose(directional_albedo(2.0, "cubic", cos_v, form=form), directional_albedo(2.0, "exact", cos_v),
+                               rtol=1e-12)
+    assert float(normalization(2.0, "cubic", form=form)) == pytest.approx(float(normalization(2.0)), rel=1e-14)

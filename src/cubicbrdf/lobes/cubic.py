@@ -136,12 +136,17 @@ def _kinks(n: np.ndarray, **_: Any) -> np.ndarray:
     r"""The zeros in (0, 1) of the cubic, where :math:`\max(f, 0)` has a corner (NaN where there is none).
 
     :math:`f = x (1 + t (H_1 + t H_2))`, :math:`t = u/s`, is 0 where
-    :math:`H_2 t^2 + H_1 t + 1 = 0`: the dip below zero for n near 2.6.
+    :math:`H_2 t^2 + H_1 t + 1 = 0`: the dip below zero for n near 2.6. The
+    roots are :math:`q / H_2` and :math:`1 / q`,
+    :math:`q = -(H_1 + \operatorname{sign}(H_1)\sqrt{H_1^2 - 4 H_2})/2`, which never
+    subtracts nearly equal numbers: the textbook formula did where
+    :math:`H_2` is rounding noise (n = 2, where the cubic is :math:`x^2`) and
+    found a zero that is not there.
     """
     inv_s, h1, h2 = cubic_stable_coefficients(n)
     with np.errstate(invalid="ignore", divide="ignore"):
-        disc = np.sqrt(h1 * h1 - 4 * h2)
-        roots = np.stack([(-h1 - disc) / (2 * h2), (-h1 + disc) / (2 * h2)], axis=-1) / inv_s[..., None]
+        q = -(h1 + np.copysign(np.sqrt(h1 * h1 - 4 * h2), h1)) / 2
+        roots = np.stack([q / h2, 1 / q], axis=-1) / inv_s[..., None]
     return np.where((roots > 0) & (roots < 1), roots, np.nan)
 
 
