@@ -348,3 +348,125 @@ def test_variant_spellings_normalise_to_one():
     assert parse_model_name("combined:stable") == parse_model_name("combined") == ("combined", {})
     assert float(cubicbrdf.lobe(0.9, 25, "combined:MONOMIAL", form="monomial")) == float(
         cubicbrdf.lobe(0.9, 25, "combined", form="monomial"))
+
+
+# -- what a model declares to cubicbrdf.physical holds ------------------------------------------------------
+
+from _support import variant_params  # noqa: E402
+
+CAPABILITY_N = np.array([1.0, 1.5, 2.0, 2.3, 2.6, 3.0, 4.0, 6.0, 9.0, 25.0, 300.0, 1e4])
+
+
+def _lobe_at_gap(model, resolved, u, n):
+    """max(f(1 - u), 0) in float64 on a grid of u, for one n."""
+    return np.maximum(model.value(1 - u, np.asarray(n, dtype=np.float64), **resolved), 0)
+
+
+@pytest.mark.parametrize("method,options", variant_params() + [pytest.param("power_k", {"k": 1.5}, id="power_k-k1.5")])
+def test_declared_kinks_are_where_the_lobe_starts_or_stops(method, options):
+    """Every declared kink is where max(f, 0) turns to 0 (or a derivative jumps), and there is no other such point.
+
+    The lobe is sampled on a dense geometric grid of u = 1 - x, up to where x^n would underflow (an underflow to 0 is
+    no end of the lobe): every change between f > 0 and f <= 0 on the grid must be bracketed by a declared kink, and
+    across every declared kink (u (1 -+ 1e-6)) either that change happens or the derivative jumps by > 1e-3 relative.
+    """
+    from cubicbrdf.lobes import resolve_model
+
+    model, resolved = resolve_model(method, options)
+    for n in CAPABILITY_N:
+        kinks = np.array([]) if model.kinks is None else np.asarray(model.kinks(np.array([n]), **resolved))
+        assert kinks.ndim == (1 if model.kinks is None else 2), kinks.shape
+        kinks = kinks[np.isfinite(kinks)].reshape(-1)
+        assert np.all((kinks > 0) & (kinks < 1)), (n, kinks)
+        top = min(1 - 1e-3, -np.expm1(-200 * np.log(10) / n))
+        u = np.geomspace(1e-12, top, 20001)
+        positive = _lobe_at_gap(model, resolved, u, n) > 0
+        for i in np.flatnonzero(positive[1:] != positive[:-1]):
+            assert np.any((kinks >= u[i] * (1 - 1e-9)) & (kinks <= u[i + 1] * (1 + 1e-9))), (
+                f"{method} {options} n={n}: the lobe starts or stops in u in [{u[i]}, {u[i + 1]}], no kink declared")
+        for k in kinks:
+            if k > top:
+                continue
+            side = k * np.array([1 - 1e-6, 1 + 1e-6])
+            starts_or_stops = len(set((_lobe_at_gap(model, resolved, side, n) > 0).tolist())) == 2
+            slope = model.derivative(1 - side, np.asarray(n), **resolved) * (_lobe_at_gap(model, resolved, side, n) > 0)
+            jumps = abs(slope[1] - slope[0]) > 1e-3 * max(abs(slope).max(), 1e-300)
+            assert starts_or_stops or jumps, f"{method} {options} n={n}: declared kink u={k} is smooth"
+
+
+@pytest.mark.parametrize("method,options", variant_params())
+def test_declared_closed_forms_equal_quadrature_and_sample_their_own_pdf(method, options):
+    """A declared closed-form moment or c_n equals the quadrature to 1e-10, a declared sampler draws its pdf, which
+    is c_n max(f, 0) N.H (its CDF at the drawn u, by 64-point Gauss-Legendre, is xi to 1e-10)."""
+    from cubicbrdf.lobes import resolve_model
+    from cubicbrdf.physical import half_vector_pdf, normalization, sample_half_vector, sampling_kind
+    from cubicbrdf.physical.normalization import _quadrature_moment
+
+    model, resolved = resolve_model(method, options)
+    n = np.geomspace(1, 1e6, 25)
+    if model.closed_form_moment is not None or model.closed_form_normalization is not None:
+        quadrature = _quadrature_moment(model, n, resolved)
+    if model.closed_form_moment is not None:
+        np.testing.assert_allclose(model.closed_form_moment(n, **resolved), quadrature, rtol=1e-10)
+    if model.closed_form_normalization is not None:
+        np.testing.assert_allclose(model.closed_form_normalization(n, **resolved), 1 / (2 * np.pi * quadrature),
+                                   rtol=1e-10)
+        assert np.array_equal(normalization(n, method, **options), model.closed_form_normalization(n, **resolved))
+    sampler = model.closed_form_sampler
+    assert sampling_kind(method, **options) == ("table" if sampler is None else "closed form")
+    if sampler is None:
+        return
+    mu = np.linspace(0, 1, 101)[:, None]
+    for nj in (1.0, 3.7, 25.0, 1e4):
+        want = normalization(nj, method, **options) * _lobe_at_gap(model, resolved, 1 - mu, nj) * mu
+        np.testing.assert_allclose(sampler.pdf(mu, np.float64(nj), **resolved), want, rtol=1e-12, atol=1e-300)
+        xi = np.array([0.01, 0.1, 0.5, 0.9, 0.99])
+        gap = sampler.inverse_cdf(xi, np.float64(nj), **resolved)
+        nodes, weights = np.polynomial.legendre.leggauss(64)
+        up = gap[:, None] * (1 + nodes) / 2
+        cdf = 2 * np.pi * np.sum(sampler.pdf(1 - up, np.float64(nj), **resolved) * weights, axis=1) * gap / 2
+        np.testing.assert_allclose(cdf, xi, rtol=1e-10)
+        h, pdf = sample_half_vector(xi, 0.25, nj, method, **options)
+        np.testing.assert_array_equal(pdf, half_vector_pdf(h[:, 2], nj, method, **options))
+
+
+def test_physical_asks_the_model_not_its_functions():
+    """A model with exact's capabilities but its own value function is normalised and sampled in closed form (every
+    n); one with exact's very value function but no declared capability is integrated and tabulated."""
+    from dataclasses import replace
+
+    from cubicbrdf.lobes import exact as exact_module
+    from cubicbrdf.physical import hemisphere_moment, normalization, sampling_kind
+
+    exact = LOBE_METHODS["exact"]
+
+    def wrapped(x, n):
+        return exact_module._value(x, n)
+
+    declared = replace(exact, name="declared_pow", value=wrapped)
+    bare = replace(exact, name="bare_pow", closed_form_moment=None, closed_form_normalization=None,
+                   closed_form_sampler=None)
+    cubicbrdf.register_model(declared)
+    cubicbrdf.register_model(bare)
+    try:
+        big = np.array([25.0, 1e300])
+        assert np.array_equal(normalization(big, "declared_pow"), (big + 2) / (2 * np.pi))
+        assert sampling_kind("declared_pow") == "closed form" and sampling_kind("bare_pow") == "table"
+        with pytest.raises(ValueError, match=r"n must be <= 1e\+08 for method 'bare_pow'"):
+            normalization(big, "bare_pow")
+        assert float(hemisphere_moment(25.0, "bare_pow")) == pytest.approx(1 / 27, rel=1e-10)
+    finally:
+        unregister("declared_pow")
+        unregister("bare_pow")
+
+
+def test_capability_fields_are_checked():
+    from dataclasses import replace
+
+    from cubicbrdf.lobes.model import ClosedFormSampler
+
+    with pytest.raises(TypeError, match="model 'x2': kinks must be callable or None, got float"):
+        replace(LOBE_METHODS["exact"], name="x2", kinks=0.5)
+    with pytest.raises(TypeError, match="closed_form_sampler must be a ClosedFormSampler or None, got tuple"):
+        replace(LOBE_METHODS["exact"], name="x2", closed_form_sampler=(abs, abs))
+    assert isinstance(LOBE_METHODS["exact"].closed_form_sampler, ClosedFormSampler)
