@@ -16,6 +16,7 @@ import pytest
 
 import cubicbrdf
 from _reference import mp_reference
+from _support import variant_params
 from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_uniforms
 from cubicbrdf.lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name, variants
 from cubicbrdf.lobes.model import TAGS, unregister
@@ -352,7 +353,6 @@ def test_variant_spellings_normalise_to_one():
 
 # -- what a model declares to cubicbrdf.physical holds ------------------------------------------------------
 
-from _support import variant_params  # noqa: E402
 
 CAPABILITY_N = np.array([1.0, 1.5, 2.0, 2.3, 2.6, 3.0, 4.0, 6.0, 9.0, 25.0, 300.0, 1e4])
 
