@@ -23,6 +23,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .lagarde2012 import _moment as _sg_moment
 from .model import LobeModel, shader_spec
 
 __all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
@@ -94,6 +95,13 @@ def phong_approx_coefficients(n: Any, **_: Any) -> PhongApprox:
     return PhongApprox((np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET) / np.log(2.0))
 
 
+def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
+    r"""Its first moment as a microfacet distribution, in closed form for every n: the spherical
+    Gaussian's (:mod:`cubicbrdf.lobes.lagarde2012`) at :math:`n + 0.775`,
+    :math:`\int_0^1 e^{-(n + 0.775)(1-x)}\,x\,dx`."""
+    return _sg_moment(n + PHONG_APPROX_OFFSET)
+
+
 MODEL = LobeModel(
     "phong_approx", _value, _derivative, "Unreal PhongApprox", "Karis 2014 (Unreal Engine 4 mobile)",
     shaders={"": shader_spec("cubicbrdf_phong_approx", "CubicbrdfPhongApprox", phong_approx_coefficients,
@@ -102,5 +110,6 @@ MODEL = LobeModel(
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "chocolate"},
     exact_at_one=False,
+    closed_form_moment=_moment,
     order=31,
 )
