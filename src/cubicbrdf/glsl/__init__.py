@@ -216,28 +216,29 @@ def library_source(keys: Iterable[str]) -> str:
     return "\n".join(parts)
 
 
-_OPS = re.compile(r"^// ops: (?P<ops>[^(\n]*).*\nfloat (?P<fn>\w+)\(", re.M)
-
-
 def _all_operation_counts() -> dict[str, dict[str, int]]:
     return _operation_counts_at(_registry_version())
 
 
 @cache
 def _operation_counts_at(version: int) -> dict[str, dict[str, int]]:
-    """The ``// ops:`` annotations of every registered GLSL file (parsed once per registry version)."""
+    """Counts of every registered shader function, from its library (computed once per registry version)."""
+    from .op_count import count_operations
+
     counts = {}
-    for file in dict.fromkeys(model.glsl for model in registry().values()):
-        for m in _OPS.finditer(glsl_source(file)):
-            counts[m["fn"]] = {k: int(v) for k, v in (item.split("=") for item in m["ops"].split())}
+    for key, lobe in SHADER_LOBES.items():
+        found = count_operations(library_source([key]), lobe.function)
+        counts[lobe.function] = {kind: found[kind] for kind in OPERATION_KINDS}
     return counts
 
 
 def operation_counts(method: str, **options: Any) -> dict[str, int]:
-    """Per-evaluation operation counts of a lobe's shader function, as annotated in its GLSL file.
+    """Per-evaluation operation counts of a lobe's shader function, computed from its GLSL.
 
-    Kinds: :data:`OPERATION_KINDS` (``transcendental`` counts each call of
-    pow's log2/exp2, exp2, sqrt, asin, cos; a clamp of x is extra for all).
+    Kinds: :data:`OPERATION_KINDS`, as :mod:`cubicbrdf.glsl.op_count` defines
+    them (callees inlined, common subexpressions once, ``a * b + c`` an fma;
+    ``transcendental`` counts each of pow's log2 and exp2, exp2, sqrt, atan,
+    cos...); a clamp of x is extra for all.
 
     Examples
     --------

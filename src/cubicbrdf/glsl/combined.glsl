@@ -32,7 +32,7 @@ struct CubicbrdfCombinedMonomial {
     float B;
 };
 
-// ops: add=0 mul=2 fma=3 div=1 rcp=0 transcendental=0 compare=1 select=1 (+ clamp)
+// ops: add=0 mul=1 fma=3 div=1 rcp=0 transcendental=0 compare=1 select=1 (+ clamp)
 float cubicbrdf_combined_monomial(float x, CubicbrdfCombinedMonomial m) {
     x = clamp(x, 0.0, 1.0);
     return x >= m.q ? cubicbrdf_cubic_monomial_poly(x, m.a, m.b, m.c)

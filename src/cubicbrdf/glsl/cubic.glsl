@@ -33,7 +33,7 @@ float cubicbrdf_cubic_monomial_poly(float x, float a, float b, float c) {
     return x * (c + x * (b + x * a));
 }
 
-// ops: add=0 mul=2 fma=2 div=0 rcp=0 transcendental=0 compare=0 select=0 (+ clamp)
+// ops: add=0 mul=1 fma=2 div=0 rcp=0 transcendental=0 compare=0 select=0 (+ clamp)
 float cubicbrdf_cubic_monomial(float x, CubicbrdfCubicMonomial m) {
     x = clamp(x, 0.0, 1.0);
     return cubicbrdf_cubic_monomial_poly(x, m.a, m.b, m.c);

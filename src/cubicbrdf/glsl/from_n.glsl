@@ -120,7 +120,7 @@ CubicbrdfPoly8 cubicbrdf_poly8_from_n(float n) {
 // q = 0.5^(1/n) from exp2. They have no accuracy bound (a, b, c ~ n^2 with
 // alternating signs, and 1 - a - b cancels): they show what a shader that
 // computes the paper's coefficients per fragment gets, beside the stable forms.
-// ops: add=10 mul=11 fma=0 div=2 rcp=1 transcendental=1 compare=0 select=0
+// ops: add=6 mul=5 fma=5 div=2 rcp=1 transcendental=1 compare=0 select=0
 CubicbrdfCubicMonomial cubicbrdf_cubic_monomial_from_n(float n) {
     float q = exp2(-1.0 / n);
     float q2 = q * q;
@@ -132,7 +132,7 @@ CubicbrdfCubicMonomial cubicbrdf_cubic_monomial_from_n(float n) {
     return m;
 }
 
-// ops: add=0 mul=2 fma=1 div=0 rcp=1 transcendental=1 compare=0 select=0
+// ops: add=1 mul=2 fma=0 div=0 rcp=1 transcendental=1 compare=0 select=0
 CubicbrdfTailMonomial cubicbrdf_tail_monomial_from_n(float n) {
     CubicbrdfTailMonomial m;
     m.A = 2.0 * n * exp2(-1.0 / n);
@@ -140,7 +140,7 @@ CubicbrdfTailMonomial cubicbrdf_tail_monomial_from_n(float n) {
     return m;
 }
 
-// ops: add=10 mul=13 fma=1 div=2 rcp=1 transcendental=1 compare=0 select=0
+// ops: add=7 mul=7 fma=5 div=2 rcp=1 transcendental=1 compare=0 select=0
 CubicbrdfCombinedMonomial cubicbrdf_combined_monomial_from_n(float n) {
     CubicbrdfCubicMonomial p = cubicbrdf_cubic_monomial_from_n(n);
     CubicbrdfTailMonomial g = cubicbrdf_tail_monomial_from_n(n);

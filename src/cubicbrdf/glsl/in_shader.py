@@ -98,15 +98,19 @@ def from_n_library(calls: list[str]) -> str:
     return "\n\n".join(blocks[name] for name in wanted)
 
 
-_OPS = re.compile(r"^// ops: (?P<ops>[^\n]*)\n\w+ (?P<fn>cubicbrdf_\w+_from_n)\(", re.M)
-
-
 def from_n_operation_counts(method: str) -> dict[str, int]:
-    """Operations of one call of a model's ``from_n`` (callees included), as annotated in from_n.glsl.
+    """Operations of one call of a model's ``from_n`` (callees included), computed from its GLSL.
 
-    The kinds are those of :func:`cubicbrdf.glsl.operation_counts` (a
-    reciprocal ``1.0 / n`` is ``rcp``); the cost is paid once per fragment,
-    before the loop over lights.
+    The kinds are those of :func:`cubicbrdf.glsl.operation_counts`, defined
+    in :mod:`cubicbrdf.glsl.op_count` (common subexpressions once: the
+    ``1.0 / n`` that both of combined's callees compute is one ``rcp``);
+    the cost is paid once per fragment, before the loop over lights. The
+    function is the one in from_n.glsl, else the one in the model's own GLSL file.
+
+    Raises
+    ------
+    ValueError
+        The model has no in-shader ``from_n``, or neither file defines it.
 
     Examples
     --------
@@ -115,8 +119,15 @@ def from_n_operation_counts(method: str) -> dict[str, int]:
     >>> from_n_operation_counts("exact")
     {'add': 0, 'mul': 0, 'fma': 0, 'div': 0, 'rcp': 0, 'transcendental': 0, 'compare': 0, 'select': 0}
     """
+    from . import OPERATION_KINDS
+    from .op_count import count_operations
+
     name = from_n_call(method).split("(")[0]
-    for m in _OPS.finditer(glsl_source("from_n")):
-        if m["fn"] == name:
-            return {k: int(v) for k, v in (item.split("=") for item in m["ops"].split())}
-    raise ValueError(f"from_n.glsl has no operation counts for {name!r}")
+    if name in _from_n_blocks():
+        source = from_n_source()
+    else:
+        source = glsl_source(get_model(parse_model_name(method)[0]).glsl)
+        if not re.search(rf"\b{name}\s*\(", source):
+            raise ValueError(f"neither from_n.glsl nor the model's GLSL file defines {name!r}")
+    counts = count_operations(source, name)
+    return {kind: counts[kind] for kind in OPERATION_KINDS}

@@ -197,8 +197,8 @@ def default_model(model: str = "all") -> str:
 
 
 def _from_n_ops(name: str) -> dict[str, int] | None:
-    """The ``// ops:`` counts of the model's from_n in from_n.glsl; None for a from_n defined elsewhere
-    (a model registered from outside, whose file carries no such line)."""
+    """The counts of one call of the model's from_n (:func:`from_n_operation_counts`, computed from its GLSL);
+    None where they cannot be counted (a from_n that is not straight-line code of the counted subset)."""
     try:
         return from_n_operation_counts(name)
     except ValueError:

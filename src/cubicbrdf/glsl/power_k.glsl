@@ -13,7 +13,7 @@ float cubicbrdf_power_k_angle(float x, float scale) {
     return scale * atan(sqrt((1.0 - x) * (1.0 + x)), x);
 }
 
-// ops: add=2 mul=2 fma=0 div=0 rcp=0 transcendental=5 compare=2 select=1 (+ clamp)
+// ops: add=2 mul=3 fma=0 div=0 rcp=0 transcendental=5 compare=2 select=1 (+ clamp)
 float cubicbrdf_power_k(float x, CubicbrdfPowerK c) {
     float y = cubicbrdf_power_k_angle(x, c.scale);
     return y >= 1.5707963267948966 ? 0.0 : pow(max(cos(y), 0.0), c.k);
