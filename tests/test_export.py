@@ -445,7 +445,7 @@ def test_c_header_compiles_and_agrees(tool, tmp_path):
 
 
 # ------------------------------------------------------------ operation counts and CLI
-def test_operation_counts_are_annotated_for_every_function():
+def test_operation_counts_are_computed_for_every_function():
     for key in SHADER_LOBES:
         method, options = _method_form(key)
         counts = operation_counts(method, **options)

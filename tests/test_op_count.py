@@ -111,6 +111,9 @@ def test_only_what_the_result_needs_counts_and_struct_fields_are_inputs():
     ("float f(float x) { return y; }", "name 'y'"),
     ("float f(float x) { return x > 0.0 && x < 1.0 ? x : 0.0; }", "'&&'"),
     ("float f(float x) { return x; return x; }", "after its return"),
+    ("float f(vec3 v) { return v.x; }", "vec3 values"),
+    ("float f(float x) { return f(x); }", "calls itself"),
+    ("float f(float x) { vec3 v = vec3(x); return x; }", "vec3 values"),
 ])
 def test_outside_the_subset_is_refused_by_name(source, message):
     with pytest.raises(ValueError, match=message):
@@ -179,3 +182,8 @@ def test_transcendental_unit_counts_equal_acos_on_gfx1100(gfx1100, model):
     # n per fragment: the from_n's once a fragment, on top (one light)
     marginal = gfx1100[model]["per_fragment"]["lights"]["1"]["marginal"]["counts"]
     assert marginal["transcendental"] == _unit(operation_counts(model)) + _unit(from_n_operation_counts(model))
+
+
+def test_a_vector_function_beside_the_counted_one_is_no_obstacle():
+    src = "float g(vec3 v) { return v.x; }\nfloat f(float x) { return x * x; }"
+    assert count_operations(src, "f") == _counts(mul=1)

@@ -43,6 +43,7 @@ Examples
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from typing import Any
 
@@ -55,6 +56,7 @@ COUNTED_KINDS = ("add", "mul", "fma", "div", "rcp", "transcendental", "compare",
 
 _TRANSCENDENTAL = {"exp2", "exp", "log2", "log", "sqrt", "inversesqrt", "sin", "cos", "tan", "asin", "acos", "atan"}
 _COMPARE = {"<", ">", "<=", ">=", "==", "!="}
+_VECTOR = re.compile(r"[biud]?vec[234]|d?mat[234](x[234])?")
 _COMMUTATIVE = {"add", "mul", "max", "min"}
 _FOLD = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b}
 
@@ -94,6 +96,7 @@ class _Parser:
         self.tokens = _tokens(source)
         self.structs: dict[str, list[str]] = {}
         self.functions: dict[str, tuple[list[tuple[str, str]], int]] = {}
+        self.active: list[str] = []  # the calls being evaluated
         self.i = 0
         while self.peek().kind != "end":
             if self.peek().text == "struct":
@@ -144,12 +147,24 @@ class _Parser:
             if depth == 0:
                 return
 
+    @staticmethod
+    def scalar(type_name: str, function: str) -> str:
+        if _VECTOR.fullmatch(type_name):
+            raise ValueError(f"function {function!r}: {type_name} values are outside the counted (scalar) subset")
+        return type_name
+
     # ------------------------------------------------------------------ evaluation
     def call(self, graph: _Graph, name: str, args: list[Any]) -> Any:
         params, start = self.functions[name]
         if len(args) != len(params):
             raise ValueError(f"function {name!r} takes {len(params)} arguments, got {len(args)}")
-        env = {p: a for (_, p), a in zip(params, args)}
+        if name in self.active:
+            raise ValueError(f"function {name!r} calls itself (GLSL has no recursion)")
+        env = {}
+        for (ptype, pname), arg in zip(params, args):
+            self.scalar(ptype, name)
+            env[pname] = arg
+        self.active.append(name)
         saved, self.i = self.i, start
         self.take("{")
         result = None
@@ -158,6 +173,7 @@ class _Parser:
                 raise ValueError(f"function {name!r}: statements after its return cannot be counted")
             result = self.statement(graph, env, name)
         self.i = saved
+        self.active.pop()
         if result is None:
             raise ValueError(f"function {name!r} returns nothing to count")
         return result
@@ -172,7 +188,7 @@ class _Parser:
             self.take(";")
             return value
         if token.kind == "ident" and self.peek(1).kind == "ident" and token.text != "return":
-            self.take()
+            self.scalar(self.take().text, function)
             name = self.take().text
             if self.peek().text == "=":
                 self.take()
