@@ -120,14 +120,13 @@ def from_n_operation_counts(method: str) -> dict[str, int]:
     {'add': 0, 'mul': 0, 'fma': 0, 'div': 0, 'rcp': 0, 'transcendental': 0, 'compare': 0, 'select': 0}
     """
     from . import OPERATION_KINDS
-    from .op_count import count_operations
+    from .op_count import count_operations, defined_functions
 
     name = from_n_call(method).split("(")[0]
-    if name in _from_n_blocks():
-        source = from_n_source()
-    else:
+    source = from_n_source()
+    if name not in defined_functions(source):
         source = glsl_source(get_model(parse_model_name(method)[0]).glsl)
-        if not re.search(rf"\b{name}\s*\(", source):
+        if name not in defined_functions(source):
             raise ValueError(f"neither from_n.glsl nor the model's GLSL file defines {name!r}")
     counts = count_operations(source, name)
     return {kind: counts[kind] for kind in OPERATION_KINDS}

@@ -33,7 +33,7 @@ Negation and ``abs`` are free (source modifiers on GPUs). Anything else
 (loops, ``if``, vectors' built-ins, ``&&``) is a ValueError naming it: the
 count is of straight-line scalar code or of nothing.
 
-Public objects: :func:`count_operations`, :data:`COUNTED_KINDS`.
+Public objects: :func:`count_operations`, :func:`defined_functions`, :data:`COUNTED_KINDS`.
 
 Examples
 --------
@@ -49,7 +49,7 @@ from typing import Any
 
 from .wgsl import _tokens
 
-__all__ = ["COUNTED_KINDS", "count_operations"]
+__all__ = ["COUNTED_KINDS", "count_operations", "defined_functions"]
 
 COUNTED_KINDS = ("add", "mul", "fma", "div", "rcp", "transcendental", "compare", "select", "clamp")
 """Kinds :func:`count_operations` returns: :data:`cubicbrdf.glsl.OPERATION_KINDS` and ``clamp``."""
@@ -329,6 +329,17 @@ def _operands(node: tuple[Any, ...]) -> tuple[int, ...]:
 
 def _leaves(value: Any) -> list[int]:
     return [v for item in value.values() for v in _leaves(item)] if isinstance(value, dict) else [value]
+
+
+def defined_functions(source: str) -> tuple[str, ...]:
+    """The functions a GLSL text of the subset defines, in order.
+
+    Examples
+    --------
+    >>> defined_functions("struct S { float a; };\\nfloat f(S s) { return s.a; }\\nfloat g(float x) { return x; }")
+    ('f', 'g')
+    """
+    return tuple(_Parser(source).functions)
 
 
 def count_operations(source: str, function: str) -> dict[str, int]:
