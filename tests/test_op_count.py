@@ -24,7 +24,8 @@ def _annotation(source: str, function: str, required: bool = True) -> tuple[dict
     assert m or not required, f"{function} has no '// ops:' line above it"
     if m is None:
         return None, False
-    text, clamp = m["ops"].removesuffix(" (+ clamp)"), m["ops"].endswith(" (+ clamp)")
+    text = m["ops"].split(" (both sides of the branch)")[0]  # a note for the reader, not a count
+    text, clamp = text.removesuffix(" (+ clamp)"), text.endswith(" (+ clamp)")
     return {k: int(v) for k, v in (item.split("=") for item in text.split())}, clamp
 
 
@@ -110,7 +111,8 @@ def test_only_what_the_result_needs_counts_and_struct_fields_are_inputs():
 
 @pytest.mark.parametrize(("source", "message"), [
     ("float f(float x) { for (int i = 0; i < 2; ++i) x = x * x; return x; }", "straight-line"),
-    ("float f(float x) { if (x > 0.0) x = -x; return x; }", "straight-line"),
+    ("float f(float x) { if (x > 0.0) x = -x; return x; }", "without braces"),
+    ("float f(float x) { if (x > 0.0) { return -x; } return x; }", "return inside 'if'"),
     ("float f(float x) { return g(x); }", "'g' is neither defined"),
     ("float f(float x) { return y; }", "name 'y'"),
     ("float f(float x) { return x > 0.0 && x < 1.0 ? x : 0.0; }", "'&&'"),

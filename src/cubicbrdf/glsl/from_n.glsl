@@ -154,7 +154,7 @@ CubicbrdfCombinedMonomial cubicbrdf_combined_monomial_from_n(float n) {
     return m;
 }
 
-// ops: add=5 mul=5 fma=17 div=0 rcp=1 transcendental=0 compare=1 select=0
+// ops: add=7 mul=7 fma=27 div=0 rcp=1 transcendental=0 compare=1 select=0 (both sides of the branch)
 CubicbrdfExp2poly cubicbrdf_exp2poly_from_n(float n) {
     // k_j = p0 + s (p1 + s (p2 + s p3)): EXP2POLY_POLYNOMIALS, the set chosen by n (EXP2POLY_SPLIT);
     // R(x) = m (k1 + k2 u + k3 u^2 + k4 u^3) in monomials of x, m = (n - 1) / ln 2 (n = 1: R = 0)

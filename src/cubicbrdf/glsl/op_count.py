@@ -25,13 +25,16 @@ kind               nodes
                    ``exp2(y * log2(x))``: two, plus a ``mul``
 ``compare``        ``< > <= >= == !=``, ``max``, ``min``
 ``select``         ``c ? a : b`` (both sides count: the code is branch-free)
+(``if``)           ``if (c) {...} else {...}`` of assignments: its compare
+                   and both sides count, and no select (a branch)
 ``clamp``          each ``clamp`` call (reported apart: the ``(+ clamp)`` of
                    :func:`cubicbrdf.glsl.operation_counts`)
 =================  ==========================================================
 
 Negation and ``abs`` are free (source modifiers on GPUs). Anything else
-(loops, ``if``, vectors' built-ins, ``&&``) is a ValueError naming it: the
-count is of straight-line scalar code or of nothing.
+(loops, a ``return`` inside ``if``, vectors' built-ins, ``&&``) is a
+ValueError naming it: the count is of branch-free scalar code, or of code
+whose branches only assign, or of nothing.
 
 Public objects: :func:`count_operations`, :func:`defined_functions`, :data:`COUNTED_KINDS`.
 
@@ -180,7 +183,10 @@ class _Parser:
 
     def statement(self, graph: _Graph, env: dict[str, Any], function: str) -> Any:
         token = self.peek()
-        if token.text in ("if", "for", "while", "do", "{", "break", "continue", "discard"):
+        if token.text == "if":
+            self.branch(graph, env, function)
+            return None
+        if token.text in ("for", "while", "do", "{", "break", "continue", "discard"):
             raise ValueError(f"function {function!r}: {token.text!r} is not straight-line code; it cannot be counted")
         if token.text == "return":
             self.take()
@@ -215,6 +221,46 @@ class _Parser:
             env[name] = value
         self.take(";")
         return None
+
+    def branch(self, graph: _Graph, env: dict[str, Any], function: str) -> None:
+        """``if (c) { ... } else { ... }`` of assignments: the compare and both sides count (ACO's static
+        estimate does the same; on a GPU a branch on a uniform runs one side only)."""
+        self.take("if")
+        self.take("(")
+        cond = self.expression(graph, env)
+        self.take(")")
+        yes = self.block(graph, dict(env), function)
+        if self.peek().text != "else":
+            no = dict(env)
+        elif self.peek(1).text == "if":  # else if: a side that is one more branch
+            self.take("else")
+            no = dict(env)
+            self.branch(graph, no, function)
+        else:
+            self.take("else")
+            no = self.block(graph, dict(env), function)
+        sides = (yes, no)
+        for name in env:  # variables declared inside a side end with it
+            env[name] = self.merge(graph, cond, sides[0][name], sides[1][name])
+
+    def block(self, graph: _Graph, env: dict[str, Any], function: str) -> dict[str, Any]:
+        if self.peek().text != "{":
+            raise ValueError(f"function {function!r}: an 'if' side without braces cannot be counted")
+        self.take("{")
+        while self.peek().text != "}":
+            if self.peek().text == "return" or self.statement(graph, env, function) is not None:
+                raise ValueError(f"function {function!r}: a return inside 'if' cannot be counted")
+        self.take("}")
+        return env
+
+    def merge(self, graph: _Graph, cond: int, yes: Any, no: Any) -> Any:
+        if yes == {} or no == {}:  # declared before the branch, assigned on one side only
+            return no if yes == {} else yes
+        if isinstance(yes, dict) or isinstance(no, dict):
+            yes, no = (v if isinstance(v, dict) else {} for v in (yes, no))
+            return {f: self.merge(graph, cond, yes[f], no[f]) if f in yes and f in no else yes.get(f, no.get(f))
+                    for f in {**yes, **no}}
+        return yes if yes == no else graph.node("branch", cond, yes, no)
 
     def expression(self, graph: _Graph, env: dict[str, Any]) -> Any:
         cond = self.binary(graph, env, 0)
