@@ -1,4 +1,4 @@
-r"""``exp2poly``: the whole lobe with one exp2 a light and four FMA-class instructions.
+r"""``exp2poly``: the whole lobe with one exp2 a light and five full-rate instructions.
 
 .. math::
 
@@ -14,9 +14,10 @@ the exponent follows it. Written in :math:`u = 1 - x = s t`, as evaluated,
 :math:`k_j` closed-form cubics in s (:func:`cubicbrdf.coefficients.exp2poly_k`,
 ``scripts/fit_exp2poly.py``). The degree is chosen by n: three coefficients
 for n >= 2.5, where :math:`y = u (c_0 + u (c_1 + u c_2))`, four below, where
-:math:`y = (x - 1) R(x)` with R a cubic in x (one FMA, :math:`xR - R`, on a GPU).
-Both sides are four full-rate instructions, one exp2 and the product with x;
-in a shader the side is a branch on a uniform.
+:math:`y = (x - 1) R(x)` with R a cubic in x. The shader evaluates both as
+:math:`(x - 1) R(x)` with the host's (or ``from_n``'s) set of constants, no
+branch: three FMAs, a subtraction and a multiply, one exp2 and the product
+with x.
 
 Properties: exactly 1 at x = 1 and 0 at x = 0; x itself at n = 1 (y = 0);
 within [0, 1] and increasing in x (:math:`f' = 2^y (1 + x \ln 2\, dy/dx)` and
