@@ -544,7 +544,7 @@ def test_a_colour_type_png_does_not_define_is_refused_naming_file_and_type(tmp_p
         'pattern = "stripes", convention = "gloss", count = 6, low = 0.2, high = 0.8', 'file = "odd.png", channel = "r"'))
     code = main(["render", "--scene", str(tmp_path / "s.toml"), "--backend", "cpu", "-o", str(tmp_path / "g.png")])
     err = capsys.readouterr().err
-    assert code == 2 and err == (f"cubicbrdf: error: scene file {str(tmp_path / 's.toml')!r}: "
+    assert code == 2 and err == (f"cubicbrdf render: error: scene file {str(tmp_path / 's.toml')!r}: "
                                  f"objects[0].exponent_map.file: {message}\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["odd.png", "s.toml"]
 
