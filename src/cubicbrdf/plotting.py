@@ -40,9 +40,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib import rc_context
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
 
 from ._checks import check_choice
 from .analysis import PAPER_EPICENTRE_BOUND, PAPER_TAIL_BOUNDS, AccuracyReport
@@ -50,6 +47,12 @@ from .coefficients import split_point
 from collections.abc import Mapping
 
 from .lobes import LOBE_METHODS, lobe, models_tagged, parse_model_name, variants
+from ._optional import require
+
+require("matplotlib", extra="plots", feature="cubicbrdf.plotting")  # one clear error, not a bare ModuleNotFoundError
+from matplotlib import rc_context  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 __all__ = [
     "FIGURES",

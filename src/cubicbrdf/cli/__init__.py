@@ -107,6 +107,7 @@ def _on_main_thread() -> bool:
 
 
 def _main(argv) -> int:
+    from .._optional import MissingExtraError
     from ._common import UsageError, error_line
 
     command = parser = None
@@ -120,6 +121,9 @@ def _main(argv) -> int:
         return args.func(args)
     except UsageError as exc:
         print(error_line(exc.command or command or _command_in(argv, parser), exc), file=sys.stderr)
+        return 2
+    except MissingExtraError as exc:  # an extra this command needs is not installed: as a usage error, exit 2
+        print(error_line(command or _command_in(argv, parser), exc), file=sys.stderr)
         return 2
     except RecursionError:  # pragma: no cover - input is checked for depth where it can nest
         print(error_line(command, "input nested too deeply"), file=sys.stderr)

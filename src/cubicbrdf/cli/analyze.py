@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._optional import require_extra
 from ..analysis import (
     PAPER_EPICENTRE_BOUND,
     PAPER_TAIL_BOUNDS,
@@ -176,6 +177,8 @@ def format_report(report: AccuracyReport) -> str:
 
 # ----------------------------------------------------------------------------- writing files
 def _cmd_analyze(args: argparse.Namespace) -> int:
+    if args.figures is not None:
+        require_extra("plots", "--figures")  # before the sweep, not after it
     with Outputs("cubicbrdf analyze") as out:
         # both outputs are checked, and hold a temporary file, before the sweep runs
         json_target = out.reserve(args.json, "--json") if args.json is not None else None

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._optional import require, require_extra
 from ..render.limits import FPS_RANGE, MAX_BENCHMARK_FRAMES, MAX_FRAMES, MAX_RENDER_N
 from ._common import UsageError, error_line, model_spec, number
 from ._inputs import GuardedOutputs, Inputs, scene_inputs
@@ -91,7 +92,7 @@ def _mp4_backend() -> str | None:
 
 
 def _png_writer(image: np.ndarray):
-    from PIL import Image
+    Image = require("PIL.Image", extra="render", feature="PNG output")
 
     return lambda tmp: Image.fromarray(image).save(tmp, format="PNG")
 
@@ -113,7 +114,7 @@ def _float_writer(path: Path, linear: np.ndarray):
 def _animation_writer(path: Path, frames: list[np.ndarray], fps: float):
     def write(tmp: Path) -> None:
         if path.suffix.lower() == ".gif":
-            import imageio.v3 as iio
+            iio = require("imageio.v3", extra="render", feature="GIF output")
 
             iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
             return
@@ -122,12 +123,12 @@ def _animation_writer(path: Path, frames: list[np.ndarray], fps: float):
         h, w = stack.shape[1:3]
         stack = np.pad(stack, ((0, 0), (0, h % 2), (0, w % 2), (0, 0)), mode="edge")
         if _mp4_backend() == "ffmpeg":
-            import imageio.v2 as iio2
+            iio2 = require("imageio.v2", extra="render", feature="MP4 output")
 
             iio2.mimwrite(tmp, list(stack), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=1,
                           ffmpeg_log_level="error")
         else:
-            import imageio.v3 as iio
+            iio = require("imageio.v3", extra="render", feature="MP4 output")
 
             iio.imwrite(tmp, stack, plugin="pyav", codec="libx264", fps=fps)
 
@@ -144,8 +145,8 @@ def _load_scene_with_progress(spec: str):
 
     if not sys.stderr.isatty():
         return load_scene(spec)
-    from rich.console import Console
-    from rich.progress import Progress
+    Console = require("rich.console", extra="render", feature="progress bars").Console
+    Progress = require("rich.progress", extra="render", feature="progress bars").Progress
 
     with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("loading scene", total=None)
@@ -192,6 +193,8 @@ def _metrics_table(metrics: dict[str, dict[str, Any]]) -> str:
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from ..render.tonemap import check_exposure
+
+    require_extra("render")  # before any check that imports it: one line naming the extra
 
     main_job = args.scene is None and args.models is None
     models = _parse_models(",".join(DEFAULT_MODELS) if main_job else args.models)
@@ -281,10 +284,7 @@ def _check_physical_options(args: argparse.Namespace) -> None:
         raise UsageError("cubicbrdf render: --backend mitsuba renders still frames; it does not go with --frames")
     if args.benchmark is not None:
         raise UsageError("cubicbrdf render: --benchmark times the rasteriser; it does not go with --backend mitsuba")
-    try:
-        import mitsuba
-    except ImportError:
-        raise UsageError("cubicbrdf render: --backend mitsuba needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from None
+    mitsuba = require("mitsuba", extra="mitsuba", feature="--backend mitsuba")  # the CLI: exit 2, one line
     # The command's stderr holds its own lines only: errors reach it as exceptions (one line), and Mitsuba's
     # warnings, its coloured Ctrl-C notice among them (logged from its own SIGINT handler), stay out.
     mitsuba.set_log_level(mitsuba.LogLevel.Error)
@@ -384,8 +384,8 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
                     doc["benchmark"] = bench
                 out.write(metrics_target, _json_writer(doc))
         else:
-            from rich.console import Console
-            from rich.progress import Progress
+            Console = require("rich.console", extra="render", feature="progress bars").Console
+            Progress = require("rich.progress", extra="render", feature="progress bars").Progress
 
             with Progress(console=Console(stderr=True), transient=False) as bar:
                 task = bar.add_task(f"turntable, {frames} frames", total=frames)

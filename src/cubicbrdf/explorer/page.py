@@ -89,7 +89,7 @@ def _generated(model: str) -> dict[str, bytes]:
 
 
 def _css_colour(name: str) -> str:
-    from matplotlib.colors import to_hex
+    from .._colours import to_hex  # matplotlib's names, without matplotlib
 
     return to_hex(name)
 

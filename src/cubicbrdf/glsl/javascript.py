@@ -153,7 +153,7 @@ def to_javascript(source: str) -> tuple[str, list[str]]:
 
 
 def _colour_hex(colour: str) -> str:
-    from matplotlib.colors import to_hex
+    from .._colours import to_hex  # matplotlib's names, without matplotlib
 
     return to_hex(colour)
 

@@ -56,14 +56,12 @@ from typing import Any
 
 import numpy as np
 
-try:
-    import drjit as dr
-    import mitsuba as mi
-except ImportError as exc:  # pragma: no cover - the extra is installed in CI
-    raise ImportError("cubicbrdf.integrations.mitsuba needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from exc
-
+from .._optional import require
 from ..lobes import resolve_model
 from ..physical.bsdf import LocalBSDF
+
+mi = require("mitsuba", extra="mitsuba", feature="cubicbrdf.integrations.mitsuba")
+dr = require("drjit", extra="mitsuba", feature="cubicbrdf.integrations.mitsuba")
 
 __all__ = ["LIBLLVM_HINT", "PLUGIN", "register", "set_exponent_function", "wavefront"]
 

@@ -163,7 +163,9 @@ def load(name: str) -> ModuleType:
 
 def _import_numba() -> ModuleType:
     """Import numba (on first use of a kernel only); on the first call, prefer the layers of :data:`LAYER_PRIORITY`."""
-    import numba
+    from .._optional import require
+
+    numba = require("numba", extra="numba", feature="the compiled CPU kernels")
 
     if "layer" not in _numba_state:
         _numba_state["layer"] = _prefer_sleeping_layers(numba)

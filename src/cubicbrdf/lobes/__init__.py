@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from .. import kernels as _kernels  # light: imports numba only when a kernel is loaded
+from .._optional import MissingExtraError
 from .._checks import (
     _real_array,
     as_cosine,
@@ -259,7 +260,8 @@ def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) ->
                 "use backend='numpy' or convert x"
             )
         if not _kernels.available():
-            raise ImportError("backend 'numba' needs the numba package, which is not installed")
+            raise MissingExtraError("backend 'numba' needs the numba package, which is not installed: "
+                                    "pip install 'cubicbrdf[numba]'")
         return _kernels.load(model.kernel)
     if (
         model.kernel is None

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from .. import _optional
+
 __all__ = ["GL_INSTALL_HINT", "GLUnavailableError", "create_context", "describe_context", "supported_samples"]
 
 GL_INSTALL_HINT = (
@@ -44,9 +46,9 @@ def create_context(require: int = 330) -> Any:
         missing.
     """
     try:
-        import moderngl
-    except ImportError as exc:  # pragma: no cover - moderngl is a dependency
-        raise GLUnavailableError(f"moderngl is not installed ({exc}); pip install moderngl") from exc
+        moderngl = _optional.require("moderngl", extra="render", feature="OpenGL rendering")
+    except _optional.MissingExtraError as exc:  # a GLUnavailableError still: open_backend("auto") falls back to the CPU
+        raise GLUnavailableError(str(exc)) from exc
     try:
         return moderngl.create_context(standalone=True, backend="egl", require=require)
     except Exception as exc:  # moderngl raises plain Exception subclasses from its C core

@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import check_choice
+from .._optional import require
 from ..conventions import DEFAULT_CONVENTION, EXPONENT_CONVENTIONS, exponent_from_roughness
 
 __all__ = [
@@ -318,7 +319,7 @@ def _map_channel(name: str, colour: int, bands: str, channel: str | None) -> str
 
 def _decode_png(path: Path, bands: str, channel: str, shape: tuple[int, int]) -> np.ndarray:
     """The (height, width) integer pixels of ``channel``, decoded with Pillow."""
-    from PIL import Image
+    Image = require("PIL.Image", extra="render", feature="reading PNG exponent maps")
 
     name = str(path)
     try:

@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from .._optional import require
+
 __all__ = ["read_exr", "write_exr"]
 
 
@@ -27,7 +29,7 @@ def write_exr(path: str | os.PathLike, linear: Any) -> None:
     >>> bool(np.array_equal(read_exr(path), image))
     True
     """
-    import OpenEXR
+    OpenEXR = require("OpenEXR", extra="render", feature="OpenEXR images")
 
     data = np.ascontiguousarray(linear, dtype=np.float32)
     if data.ndim != 3 or data.shape[2] != 3:
@@ -39,7 +41,7 @@ def write_exr(path: str | os.PathLike, linear: Any) -> None:
 
 def read_exr(path: str | os.PathLike) -> np.ndarray:
     """The RGB channels of an OpenEXR file as float32 (H, W, 3)."""
-    import OpenEXR
+    OpenEXR = require("OpenEXR", extra="render", feature="OpenEXR images")
 
     with OpenEXR.File(os.fspath(path)) as exr:
         channels = exr.channels()

@@ -38,6 +38,8 @@ from typing import Any
 
 import numpy as np
 
+from .._optional import require
+
 from .tonemap import DEFAULT_TONEMAP, to_srgb8
 
 __all__ = [
@@ -102,7 +104,7 @@ def flip_error(reference8: Any, test8: Any) -> float:
     >>> flip_error(np.zeros((8, 8, 3), np.uint8), np.zeros((8, 8, 3), np.uint8))
     0.0
     """
-    import flip_evaluator
+    flip_evaluator = require("flip_evaluator", extra="render", feature="the FLIP metric")
 
     a, b = _rgb(reference8, "reference8"), _rgb(test8, "test8")
     _same_shape(a, b)
@@ -191,7 +193,7 @@ def nice_ceiling(value: float) -> float:
 
 @cache
 def _magma() -> np.ndarray:
-    import matplotlib
+    matplotlib = require("matplotlib", extra="render", feature="the heat maps (matplotlib's magma)")
 
     return (matplotlib.colormaps["magma"](np.linspace(0, 1, 256))[:, :3] * 255).round().astype(np.uint8)
 
@@ -213,8 +215,8 @@ def heat_map(diff: Any, vmax: float) -> np.ndarray:
 
 @cache
 def _font(size: int) -> Any:
-    from matplotlib import font_manager
-    from PIL import ImageFont
+    font_manager = require("matplotlib.font_manager", extra="render", feature="the labels (matplotlib's font)")
+    ImageFont = require("PIL.ImageFont", extra="render")
 
     try:
         return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size)
@@ -224,7 +226,7 @@ def _font(size: int) -> Any:
 
 def _colour_bar(width: int, height: int, vmax: float, caption: str, font: Any) -> np.ndarray:
     """A horizontal colour bar with ticks at 0, vmax/2 and vmax, on a panel-sized tile."""
-    from PIL import Image, ImageDraw
+    Image, ImageDraw = require("PIL.Image", extra="render"), require("PIL.ImageDraw", extra="render")
 
     tile = Image.new("RGB", (width, height), (32, 32, 32))
     draw = ImageDraw.Draw(tile)
@@ -269,7 +271,7 @@ def compose_grid(panels: Sequence[tuple[str, np.ndarray]], differences: Sequence
     >>> grid.dtype, grid.shape[1] >= 80
     (dtype('uint8'), True)
     """
-    from PIL import Image, ImageDraw
+    Image, ImageDraw = require("PIL.Image", extra="render"), require("PIL.ImageDraw", extra="render")
 
     if not panels or len(panels) != len(differences):
         raise ValueError(f"need one difference entry (or None) per panel, got {len(panels)} panels and {len(differences)}")

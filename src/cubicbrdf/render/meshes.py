@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import check_positive_int
+from .._optional import require
 from .exponent_maps import spherical_projection_uv
 
 __all__ = [
@@ -322,7 +323,7 @@ def torus_mesh(major: float = 1.0, minor: float = 0.35, segments: int = 96) -> M
 @cache
 def _icosphere(subdivisions: int) -> tuple[np.ndarray, np.ndarray]:
     """Unit icosphere (trimesh's subdivided icosahedron): vertices and faces."""
-    import trimesh
+    trimesh = require("trimesh", extra="render", feature="the sphere proxies")
 
     sphere = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
     return np.asarray(sphere.vertices, dtype=np.float64), np.asarray(sphere.faces)
@@ -642,7 +643,8 @@ def _check_mesh_path(path: Path) -> None:
 
 def _read_triangles(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Parse the file with trimesh (``process=False``): vertices, faces and UVs of every part, joined."""
-    import trimesh
+    trimesh = require("trimesh", extra="meshes", feature=f"reading mesh file {name!r}")
+    require("charset_normalizer", extra="meshes", feature=f"reading mesh file {name!r}")  # trimesh's text decoder
 
     try:
         loaded = trimesh.load(name, force="scene", process=False)

@@ -49,6 +49,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import check_choice
+from .._optional import require
 from .exponent_maps import sphere_uv
 from .limits import check_render_exponents
 from .scene import Scene, Sphere, check_size
@@ -79,9 +80,7 @@ class MitsubaResult:
 
 
 def _mi():
-    import mitsuba as mi
-
-    return mi
+    return require("mitsuba", extra="mitsuba")
 
 
 def _material_bsdf(material: Any) -> dict[str, Any]:
@@ -280,7 +279,7 @@ def _hits(mi: Any, loaded: Any, shapes: list, index_of: dict[int, int], scene: A
 
 
 def dr_jit(mi: Any) -> bool:
-    import drjit as dr
+    dr = require("drjit", extra="mitsuba")
 
     return bool(dr.is_jit_v(mi.Float))
 

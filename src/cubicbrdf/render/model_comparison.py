@@ -33,6 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from .._optional import require
+
 from ..lobes import model_key, parse_model_name
 from .image_diff import compose_grid, difference_map, image_metrics, nice_ceiling, region_metrics
 from .context import GLUnavailableError
@@ -86,10 +88,7 @@ class Backend:
                  integrator: str = "direct", variant: str = "llvm_ad_rgb") -> None:
         self.kind, self.fallback, self.renderer = kind, fallback, None
         if kind == "mitsuba":  # the physical shading mode through Mitsuba 3 (render/mitsuba.py)
-            try:
-                import mitsuba
-            except ImportError as exc:
-                raise ImportError("the mitsuba backend needs Mitsuba 3: pip install 'cubicbrdf[mitsuba]'") from exc
+            mitsuba = require("mitsuba", extra="mitsuba", feature="the mitsuba backend")
             from .mitsuba import INTEGRATORS, MAX_SPP, VARIANTS
 
             if isinstance(spp, bool) or not isinstance(spp, int) or not 1 <= spp <= MAX_SPP:
