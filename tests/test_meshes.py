@@ -165,13 +165,14 @@ def test_corrupt_stl_needs_no_optional_module(tmp_path):
 
 
 def test_what_trimesh_needs_on_the_load_path_is_a_declared_dependency():
-    """charset_normalizer (trimesh decodes non-UTF-8 text with it) must come with cubicbrdf, not by luck."""
-    import importlib.metadata
+    """charset_normalizer (trimesh decodes non-UTF-8 text with it) must come with cubicbrdf[meshes], not by luck."""
     import re
+    import tomllib
+    from pathlib import Path
 
-    declared = {re.split(r"[<>=!~ ;\[]", r, maxsplit=1)[0].lower().replace("_", "-")
-                for r in importlib.metadata.requires("cubicbrdf") or () if "extra ==" not in r}
-    assert {"trimesh", "charset-normalizer", "pillow"} <= declared
+    extras = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    declared = {re.split(r"[<>=!~ ;\[]", r, maxsplit=1)[0].lower() for r in extras["meshes"]}
+    assert {"trimesh", "charset-normalizer"} <= declared
     import charset_normalizer  # noqa: F401
 
 

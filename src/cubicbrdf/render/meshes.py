@@ -651,7 +651,7 @@ def _read_triangles(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | Non
         vertices, faces, uvs = _join_scene(loaded, trimesh.Trimesh)
     except ImportError as exc:
         raise RuntimeError(f"reading mesh file {name!r} needs the Python module {exc.name or exc!s}, which is not "
-                           f"installed; reinstall cubicbrdf (pip install cubicbrdf) to get its dependencies") from exc
+                           f"installed; reinstall the extra: pip install 'cubicbrdf[meshes]'") from exc
     except Exception as exc:  # trimesh raises anything from IndexError to KeyError on bad files
         raise MeshFileError(f"mesh file {name!r} could not be read ({_one_line(exc)})") from exc
     if len(faces) == 0:
