@@ -256,6 +256,18 @@ def test_cli_without_an_extra(monkeypatch, tmp_path, capsys, argv, absent, extra
     assert list(tmp_path.iterdir()) == []
 
 
+def test_cli_mesh_scene_without_the_meshes_extra(monkeypatch, tmp_path, capsys):
+    (tmp_path / "t.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    (tmp_path / "s.toml").write_text('[camera]\neye = [0, 0, 4]\n[[lights]]\ntype = "directional"\n'
+                                     'direction = [0, 0, 1]\n[[objects]]\nshape = "mesh"\nfile = "t.obj"\n')
+    _absent(monkeypatch, "charset_normalizer")
+    code = main(["render", "--scene", str(tmp_path / "s.toml"), "-o", str(tmp_path / "r.png")])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (f"cubicbrdf render: error: reading mesh file {str(tmp_path / 't.obj')!r} needs "
+                                 "charset-normalizer, which is not installed: pip install 'cubicbrdf[meshes]'\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml", "t.obj"]
+
+
 # -- colours without matplotlib ----------------------------------------------------------------------------------
 
 

@@ -1,6 +1,7 @@
 """The ``cubicbrdf`` command line: parses arguments, calls the library, prints.
 
-Exit codes: 0 success, 2 usage errors and invalid argument values, 1
+Exit codes: 0 success, 2 usage errors, invalid argument values and a
+missing extra (``pip install 'cubicbrdf[render]'``, named in the line), 1
 failures while running (I/O and the like), 130 on SIGINT (Ctrl-C), 143 on
 SIGTERM. Every error is one line on stderr, ``cubicbrdf COMMAND: error:
 MESSAGE`` (``cubicbrdf: error: MESSAGE`` before a command is known); no
