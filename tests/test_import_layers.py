@@ -22,7 +22,7 @@ import cubicbrdf
 ROOT = Path(cubicbrdf.__file__).parent
 
 LAYERS: list[tuple[str, ...]] = [
-    ("_checks", "_measured"),              # _measured: the costs recommend() chooses by (data only)
+    ("_checks", "_measured", "_optional", "_colours"),  # _measured: the costs recommend() chooses by
     ("coefficients", "conventions", "geometry"),
     ("tables", "lobes"),                  # the models: numpy only
     ("kernels", "analysis", "shading", "recommend"),  # the compiled backend takes the models' coefficients

@@ -1,6 +1,7 @@
 """The ``cubicbrdf`` command line: parses arguments, calls the library, prints.
 
-Exit codes: 0 success, 2 usage errors and invalid argument values, 1
+Exit codes: 0 success, 2 usage errors, invalid argument values and a
+missing extra (``pip install 'cubicbrdf[render]'``, named in the line), 1
 failures while running (I/O and the like), 130 on SIGINT (Ctrl-C), 143 on
 SIGTERM. Every error is one line on stderr, ``cubicbrdf COMMAND: error:
 MESSAGE`` (``cubicbrdf: error: MESSAGE`` before a command is known); no
@@ -107,6 +108,7 @@ def _on_main_thread() -> bool:
 
 
 def _main(argv) -> int:
+    from .._optional import MissingExtraError
     from ._common import UsageError, error_line
 
     command = parser = None
@@ -120,6 +122,9 @@ def _main(argv) -> int:
         return args.func(args)
     except UsageError as exc:
         print(error_line(exc.command or command or _command_in(argv, parser), exc), file=sys.stderr)
+        return 2
+    except MissingExtraError as exc:  # an extra this command needs is not installed: as a usage error, exit 2
+        print(error_line(command or _command_in(argv, parser), exc), file=sys.stderr)
         return 2
     except RecursionError:  # pragma: no cover - input is checked for depth where it can nest
         print(error_line(command, "input nested too deeply"), file=sys.stderr)
