@@ -22,8 +22,8 @@ import cubicbrdf
 ROOT = Path(cubicbrdf.__file__).parent
 
 LAYERS: list[tuple[str, ...]] = [
-    ("_checks", "_measured", "_optional", "_colours"),  # _measured: the costs recommend() chooses by
-    ("coefficients", "conventions", "geometry"),
+    ("_checks", "_measured", "_optional"),  # _measured: the costs recommend() chooses by (data only)
+    ("coefficients", "conventions", "geometry", "_colours"),
     ("tables", "lobes"),                  # the models: numpy only
     ("kernels", "analysis", "shading", "recommend"),  # the compiled backend takes the models' coefficients
     ("plotting",),
