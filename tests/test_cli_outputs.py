@@ -41,7 +41,7 @@ def test_a_float_output_that_cannot_be_written_names_the_path_and_the_reason(tmp
                           "--float-out", str(floats)], capture_output=True, text=True, env=env,
                          preexec_fn=_limit_file_size, timeout=120, check=False)
     assert res.returncode == 1, res.stderr
-    assert res.stderr == f"cubicbrdf: failed: --float-out {str(floats)!r}: File too large\n"
+    assert res.stderr == f"cubicbrdf render: error: --float-out {str(floats)!r}: File too large\n"
     assert floats.read_bytes() == b"OLD" and sorted(p.name for p in tmp_path.iterdir()) == [floats.name]
 
 
@@ -67,7 +67,7 @@ def test_a_full_disk_is_named_when_the_encoder_does_not_say(tmp_path, capsys, mo
     monkeypatch.setattr(_outputs, "open", lambda *a, **k: io.BufferedWriter(_FullDisk()), raising=False)
     floats = tmp_path / "f.npy"
     assert main([*RENDER, "-o", str(tmp_path / "k.png"), "--float-out", str(floats)]) == 1
-    assert capsys.readouterr().err == f"cubicbrdf: failed: --float-out {str(floats)!r}: No space left on device\n"
+    assert capsys.readouterr().err == f"cubicbrdf render: error: --float-out {str(floats)!r}: No space left on device\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
@@ -84,6 +84,6 @@ def test_an_encoders_message_gets_the_users_path_instead_of_the_temporary_one(tm
     floats = tmp_path / "f.exr"
     assert main([*RENDER, "-o", str(tmp_path / "k.png"), "--float-out", str(floats)]) == 1
     err = capsys.readouterr().err
-    assert err == (f"cubicbrdf: failed: --float-out {str(floats)!r}: Failed to write pixel data to image file "
+    assert err == (f"cubicbrdf render: error: --float-out {str(floats)!r}: Failed to write pixel data to image file "
                    f'"{floats}". No space left on device.\n')
     assert ".part" not in err and sorted(p.name for p in tmp_path.iterdir()) == []

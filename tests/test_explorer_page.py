@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from _browser import browser, page, static_server  # noqa: F401 - fixtures
+import cubicbrdf
 from cubicbrdf import lobe
 from cubicbrdf.analysis import epicentre_errors, whole_lobe_errors
 from cubicbrdf.cli import main
@@ -111,7 +112,7 @@ def test_views_are_drawn_and_the_highlight_shrinks_from_n5_to_n500(page, site_ur
     # three.js's pow and the recommended model: the highlight shrinks (measured 1916 -> 226 pixels, 150 px views).
     # Not asserted for the others, whose views show what they are: the cubic alone saturates the whole
     # sphere at n = 500 (no tail), the tail alone and combined keep a wide saturated tail (1466 pixels).
-    for name in ("stock", "poly8"):
+    for name in ("stock", cubicbrdf.RECOMMENDED_METHOD):
         assert areas[name, 5] > 4 * max(areas[name, 500], 1), (name, areas[name, 5], areas[name, 500])
         assert areas[name, 500] > 0  # the small highlight is still there
     assert page.errors == []

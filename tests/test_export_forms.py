@@ -43,14 +43,14 @@ def test_formats_that_hold_each_model_once_refuse_a_form_saying_so(tmp_path, cap
     out = tmp_path / "x.out"
     assert main(["export", "--model", "combined:monomial", "--format", fmt, "-o", str(out)]) == 2
     assert capsys.readouterr().err == (
-        f"cubicbrdf export: --model 'combined:monomial' names a form; --format {fmt} exports models by name, in "
+        f"cubicbrdf export: error: --model 'combined:monomial' names a form; --format {fmt} exports models by name, in "
         "their stable forms (a form alone: --format glsl, glsl-es, hlsl, c, cuda)\n")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_bench_refuses_a_form_saying_so(capsys):
     assert main(["bench", "--models", "exact,combined:monomial", "--only", "cpu"]) == 2
-    assert capsys.readouterr().err == ("cubicbrdf bench: --models takes model names, not forms: 'combined:monomial'; "
+    assert capsys.readouterr().err == ("cubicbrdf bench: error: --models takes model names, not forms: 'combined:monomial'; "
                                        "the benchmark times each model in its stable form\n")
 
 

@@ -154,8 +154,8 @@ window.runAll = function (exponents, mapRed) {
   const attempt = (name, f) => { try { f(); } catch (e) { out.caseErrors[name] = `${e.name}: ${e.message}`; } };
   // the default export's default model, and the recommended model (exp2poly) asked for by name
   attempt('default', () => {
-    out.images.default_25 = render(patch.patchPhongMaterial(phong(25)));
-    out.images.recommended_by_name_25 = render(patch.patchPhongMaterial(phong(25), { model: 'exp2poly' }));
+    out.images.default_7 = render(patch.patchPhongMaterial(phong(7)));
+    out.images.recommended_by_name_7 = render(patch.patchPhongMaterial(phong(7), { model: 'exp2poly' }));
   });
   // a user's onBeforeCompile set after patching runs and keeps the patch (here: halves the colour)
   const hooked = patch.patchPhongMaterial(phong(100), { model: 'rational4' });
@@ -464,13 +464,14 @@ def test_default_export_holds_every_model_and_shades_with_the_recommended_one(re
     assert "default" not in rendered["caseErrors"], rendered["caseErrors"]
     assert rendered["defaultModel"] == recommended
     assert rendered["models"] == [name for name, m in cubicbrdf.LOBE_METHODS.items() if m.shader().from_n]
-    predicted, tolerance, mask = _predicted_and_tolerance(rendered, recommended, 25.0, "stock_25")
-    assert np.abs(predicted).max() > 1e-4  # the recommended lobe differs measurably from pow at n = 25
-    for key in ("default_25", "recommended_by_name_25"):
-        difference = (rendered["images"][key] - rendered["images"]["stock_25"])[..., :3]
+    # n = 7: the recommended lobe (0.03 % of x^n there) still differs from pow beyond the bound
+    predicted, tolerance, mask = _predicted_and_tolerance(rendered, recommended, 7.0, "stock_7")
+    for key in ("default_7", "recommended_by_name_7"):
+        difference = (rendered["images"][key] - rendered["images"]["stock_7"])[..., :3]
         assert np.all(np.abs(difference[mask] - predicted) <= tolerance), key
-    combined, _, _ = _predicted_and_tolerance(rendered, "combined", 25.0, "stock_25")
-    difference = (rendered["images"]["default_25"] - rendered["images"]["stock_25"])[..., :3]
+    difference = (rendered["images"]["default_7"] - rendered["images"]["stock_7"])[..., :3]
+    assert not np.all(np.abs(difference[mask]) <= tolerance)  # not pow itself
+    combined, _, _ = _predicted_and_tolerance(rendered, "combined", 7.0, "stock_7")
     assert not np.all(np.abs(difference[mask] - combined) <= tolerance)  # not the paper's lobe
 
 

@@ -62,7 +62,7 @@ def recommended_method(target: Any = "cpu") -> str:
     --------
     >>> recommended_method("gpu")  # pow: AMD's transcendental unit hides it in a light loop
     'exact'
-    >>> recommended_method("software")
+    >>> recommended_method("cpu")  # one exp2 beats log2 + exp2 in numba's float32 loops
     'exp2poly'
     """
     if not isinstance(target, str) or normalise_name(target, "target") not in TARGETS:

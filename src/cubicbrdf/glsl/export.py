@@ -55,8 +55,6 @@ def _c_header(body: str, keys: list[str]) -> str:
         + "#ifndef CUBICBRDF_H\n#define CUBICBRDF_H\n\n#include <math.h>\n\n"
         + "static inline float cubicbrdf_clampf(float x, float lo, float hi) {\n"
         + "    return x < lo ? lo : (x > hi ? hi : x);  /* NaN passes through, as in numpy */\n}\n\n"
-        + "static inline float cubicbrdf_mixf(float a, float b, float t) {\n"
-        + "    return fmaf(t, b - a, a);  /* GLSL mix, one rounding */\n}\n\n"
         + body
         + "\n\n#endif /* CUBICBRDF_H */\n"
     )

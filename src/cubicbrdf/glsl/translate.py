@@ -9,7 +9,7 @@ languages. Tests compile every dialect and compare it with numpy.
 GLSL           GLSL ES 3.00         HLSL (SM 5)       C99                       CUDA / C++
 =============  ===================  ================  ========================  ==============================
 clamp          clamp                clamp             cubicbrdf_clampf          as C
-mix            mix                  lerp              cubicbrdf_mixf (fmaf)     as C
+mix            mix                  lerp              (not allowed)             (not allowed)
 max / min      max / min            max / min         fmaxf / fminf             as C
 pow, exp2      same                 same              powf, exp2f               as C
 sqrt, cos      same                 same              sqrtf, cosf               as C
@@ -47,7 +47,7 @@ CUDA_QUALIFIER = "CUBICBRDF_HD"
 
 _HLSL_NAMES = {"vec2": "float2", "vec3": "float3", "vec4": "float4", "mix": "lerp", "fract": "frac",
                "inversesqrt": "rsqrt"}
-_C_NAMES = {"clamp": "cubicbrdf_clampf", "mix": "cubicbrdf_mixf", "max": "fmaxf", "min": "fminf", "pow": "powf", "exp2": "exp2f",
+_C_NAMES = {"clamp": "cubicbrdf_clampf", "max": "fmaxf", "min": "fminf", "pow": "powf", "exp2": "exp2f",
             "exp": "expf", "log2": "log2f", "sqrt": "sqrtf", "cos": "cosf", "sin": "sinf", "asin": "asinf",
             "acos": "acosf"}
 _FLOAT = re.compile(r"(?<![\w.])(\d+\.\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)(?![\w.])")

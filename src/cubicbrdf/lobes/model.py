@@ -370,7 +370,7 @@ def models_tagged(tag: str) -> tuple[str, ...]:
     Examples
     --------
     >>> models_tagged("recommended")
-    ('poly8',)
+    ('exp2poly',)
     """
     check_choice(tag, TAGS, what="tag")
     return tuple(name for name, model in _REGISTRY.items() if tag in model.tags)

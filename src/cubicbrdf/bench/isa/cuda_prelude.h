@@ -26,7 +26,6 @@ CUBICBRDF_FAST(cosf)(float x) { return __nvvm_cos_approx_ftz_f(x); }
 CUBICBRDF_FAST(fmaxf)(float x, float y) { return __builtin_fmaxf(x, y); }
 CUBICBRDF_FAST(fminf)(float x, float y) { return __builtin_fminf(x, y); }
 CUBICBRDF_FAST(fabsf)(float x) { return __builtin_fabsf(x); }
-CUBICBRDF_FAST(fmaf)(float x, float y, float z) { return __builtin_fmaf(x, y, z); }
 CUBICBRDF_FAST(floorf)(float x) { return __builtin_floorf(x); }
 #if defined(CUBICBRDF_LIBDEVICE)
 #include <__clang_cuda_libdevice_declares.h>
