@@ -100,22 +100,7 @@ def _lobe_code(name: str) -> dict[str, str]:
     }
 
 
-_RUNTIME = r"""
-function fail(message) {
-  throw new Error(`cubicbrdf three.js patch: ${message} (written for three.js ${THREE_RELEASE}; this is r${REVISION})`);
-}
-
-function replaceOnce(text, expected, replacement, where) {
-  const found = text.split(expected).length - 1;
-  if (found !== 1) fail(`${where} contains ${found} copies of "${expected}", expected exactly 1`);
-  return text.replace(expected, () => replacement);
-}
-
-function checkChunks(withMap) {
-  replaceOnce(ShaderChunk.bsdfs, EXPECTED_POW, "", "three.js's bsdfs chunk (D_BlinnPhong)");
-  if (withMap) replaceOnce(ShaderChunk.lights_phong_fragment, EXPECTED_SHININESS, "", "three.js's lights_phong_fragment chunk");
-}
-
+SETTING_CHECKS = r"""
 function checkModel(name) {
   if (typeof name !== "string" || !Object.hasOwn(MODELS, name)) {
     const valid = Object.keys(MODELS).map((m) => `'${m}'`).join(", ");
@@ -131,10 +116,15 @@ function checkExponent(n) {
   return n;
 }
 
-function checkOptions(name, options) {
+function checkOptionsObject(name, options) {
   if (options === null || typeof options !== "object") {
     throw new TypeError(`model '${name}': options must be an object, got ${String(options)}`);
   }
+  return options;
+}
+
+function checkOptions(name, options) {
+  checkOptionsObject(name, options);
   const defaults = MODELS[name].options;
   for (const [key, value] of Object.entries(options)) {
     if (!Object.hasOwn(defaults, key)) {
@@ -162,6 +152,28 @@ function checkMap(map) {
   }
   return map;
 }
+"""
+"""The JavaScript checks of the settings both three.js modules take (model, exponent, options, convention, map):
+one text, pasted into the WebGL patch and the WebGPU module, so their errors are the same."""
+
+
+_RUNTIME = r"""
+function fail(message) {
+  throw new Error(`cubicbrdf three.js patch: ${message} (written for three.js ${THREE_RELEASE}; this is r${REVISION})`);
+}
+
+function replaceOnce(text, expected, replacement, where) {
+  const found = text.split(expected).length - 1;
+  if (found !== 1) fail(`${where} contains ${found} copies of "${expected}", expected exactly 1`);
+  return text.replace(expected, () => replacement);
+}
+
+function checkChunks(withMap) {
+  replaceOnce(ShaderChunk.bsdfs, EXPECTED_POW, "", "three.js's bsdfs chunk (D_BlinnPhong)");
+  if (withMap) replaceOnce(ShaderChunk.lights_phong_fragment, EXPECTED_SHININESS, "", "three.js's lights_phong_fragment chunk");
+}
+
+""" + SETTING_CHECKS + r"""
 
 // The patch state of each patched material (not in userData: material.clone() copies that as JSON).
 const STATES = new WeakMap();

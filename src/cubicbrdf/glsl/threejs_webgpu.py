@@ -60,7 +60,7 @@ from ..lobes import RECOMMENDED_METHOD, registry
 from .in_shader import from_n_call, from_n_options
 from .javascript import models_with_from_n
 from .library import library_export
-from .threejs import THREE_RELEASE
+from .threejs import SETTING_CHECKS, THREE_RELEASE
 from .wgsl import to_wgsl
 from .wgsl_export import wgsl_library_export
 
@@ -119,57 +119,7 @@ function checkThree() {
   if (direct !== EXPECTED_DIRECT) fail("PhongLightingModel.prototype.direct is not the code this module reproduces");
 }
 
-function checkModel(name) {
-  if (typeof name !== "string" || !Object.hasOwn(MODELS, name)) {
-    const valid = Object.keys(MODELS).map((m) => `'${m}'`).join(", ");
-    throw new Error(`unknown model ${JSON.stringify(name)}; valid models: ${valid}`);
-  }
-  return name;
-}
-
-function checkExponent(n) {
-  if (typeof n !== "number" || !Number.isFinite(n) || !(n >= 1)) {
-    throw new RangeError(`exponent must be a finite number >= 1, got ${String(n)}`);
-  }
-  return n;
-}
-
-function checkOptionsObject(name, options) {
-  if (options === null || typeof options !== "object") {
-    throw new TypeError(`model '${name}': options must be an object, got ${String(options)}`);
-  }
-  return options;
-}
-
-function checkOptions(name, options) {
-  checkOptionsObject(name, options);
-  const defaults = MODELS[name].options;
-  for (const [key, value] of Object.entries(options)) {
-    if (!Object.hasOwn(defaults, key)) {
-      const valid = Object.keys(defaults).map((k) => `'${k}'`).join(", ") || "none";
-      throw new TypeError(`model '${name}': unknown option '${key}' (options: ${valid})`);
-    }
-    if (typeof value !== "number" || !Number.isFinite(value) || !(value >= 1)) {
-      throw new RangeError(`model '${name}': option '${key}' must be a finite number >= 1, got ${String(value)}`);
-    }
-  }
-  return { ...defaults, ...options };
-}
-
-function checkConvention(convention) {
-  if (!Object.hasOwn(SHININESS_MAP_CONVENTIONS, convention)) {
-    const valid = Object.keys(SHININESS_MAP_CONVENTIONS).map((c) => `'${c}'`).join(", ");
-    throw new Error(`unknown shininess map convention ${JSON.stringify(convention)}; valid conventions: ${valid}`);
-  }
-  return convention;
-}
-
-function checkMap(map) {
-  if (map !== null && (typeof map !== "object" || map.isTexture !== true)) {
-    throw new TypeError(`shininessMap must be a THREE.Texture or null, got ${String(map)}`);
-  }
-  return map;
-}
+""" + SETTING_CHECKS + r"""
 
 // TSL native functions, made once per model and language; each includes the model's library (a code node,
 // emitted once per shader even when the lobe and a shininess-map convention both include it).
