@@ -1,7 +1,7 @@
 """Evidence for docs/beyond.md: how good can each candidate family of approximants get?
 
 For each family f = x / P(t)^k (P of degree d in t = (1 - x)/s, P(0) = 1),
-fit P per exponent n (minimising the L12 norm of the issue-7 error envelope
+fit P per exponent n (minimising the L12 norm of the error envelope of both targets,
 max(|f - x^n| / 0.01, epicentre |f - x^n| / x^n / 0.006), continuation in n)
 and report the worst whole-lobe absolute and epicentre relative errors over
 n in a log grid of [1, 1000]. This is the best a family can do with per-n

@@ -6,7 +6,7 @@ The error envelope of a coefficient set at exponent n is
 
     E(x) = max(|f - x^n| / (1/255),  [epicentre x^n >= 1/2] |f - x^n| / x^n / 0.002),
 
-the issue's two goals weighted by their bounds (E <= 1 everywhere: both met).
+the two goals (1/255 whole lobe, 0.2 % epicentre) weighted by their bounds (E <= 1 everywhere: both met).
 
 1. Per-n minimax: for 90 log-spaced n in [1.01, 1e5] (continuation from the
    large-n end), minimise max E over the fit grid by sequential linear

@@ -35,7 +35,7 @@ BOUND = 2e-6
 
 
 def _tolerance(name: str, n, x: np.ndarray, ref: np.ndarray):
-    """2e-6 (the issue's bound); for exact and power-k the GLSL bound of their transcendental functions,
+    """2e-6 (the in-shader coefficients' float32 bound); for exact and power-k the GLSL bound of their transcendental functions,
     as for their shader functions with host coefficients (tests/test_export.py)."""
     from test_export import _tolerance as gl_tolerance
 

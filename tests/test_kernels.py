@@ -72,7 +72,7 @@ GRID_N = np.unique(np.concatenate([np.arange(1, 33), np.geomspace(1, 10_000, 40)
 # ---------------------------------------------------------------- agreement with numpy
 # An array n takes the per-element kernels (coefficients computed in the loop, kernels/_from_n.py):
 # in float64 the host's closed forms, so they agree with numpy as the scalar path does; in float32
-# the in-shader forms (polynomials in 1/n), held to the issue-11 bound against float64 instead
+# the in-shader forms (polynomials in 1/n), held to the 2e-6 bound against float64 instead
 # (test_per_element_n_in_float32_stays_within_2e6_of_float64). The paper's monomial forms keep
 # host coefficients (broadcast), bit for bit as numpy, in both dtypes.
 PER_ELEMENT_F32_BOUND = 2e-6
@@ -149,7 +149,7 @@ STABLE_FLOAT32_FROM_N = [m for m, o in model_variants() if o.get("form") != "mon
 
 @pytest.mark.parametrize("method, options", STABLE)
 def test_per_element_n_in_float32_stays_within_2e6_of_float64(method, options, rng):
-    # the issue's bound for every n in [1, 1e5], against the float64 lobe at the same float32 inputs
+    # the 2e-6 bound for every n in [1, 1e5], against the float64 lobe at the same float32 inputs
     x, n = _pairs(rng)
     got = lobe(x, n, method, backend="numba", **options)
     assert got.dtype == np.float32

@@ -1,6 +1,6 @@
 """The moderngl renderer, and its agreement with the CPU ray-caster (needs GL: llvmpipe in CI).
 
-Agreement, as the issue asks, over the pixels both images cover: mean
+Agreement over the pixels both images cover: mean
 absolute difference of the 8-bit images <= 0.01 of full scale, <= 0.02 in
 the highlights (exact specular term >= 0.1), and each highlight's peak on
 the linear images within one pixel.
