@@ -378,6 +378,20 @@ def test_element_loops_pass_constants_and_uniforms_in_order():
         _loops.element_loops(_affine_piece, _affine_from_n, uniforms=2)
 
 
+def test_one_piece_with_two_modules_from_n_of_one_name_makes_two_loops():
+    # sg's piece under phong_approx's _from_n (-(n + 0.775)): both modules name their from_n _from_n, and with
+    # one loop name the disk cache handed the second the first's compiled loop (it computed sg)
+    from cubicbrdf.kernels import _loops, karis2014, lagarde2012
+
+    shared = _loops.element_loops(lagarde2012._sg, karis2014._from_n)
+    assert shared.serial is not lagarde2012.element_kernel.serial
+    x, n = np.linspace(0.5, 1.0, 64), np.full(64, 25.0)
+    out = np.empty_like(x)
+    shared.serial(x, n, out)
+    assert np.array_equal(out, lobe(x, n, "phong_approx", backend="numpy"))
+    assert not np.array_equal(out, lobe(x, n, "sg", backend="numpy"))
+
+
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("method, options", [pytest.param(m, o, id=variant_id(m, o)) for m, o in model_variants()
                                              if o.get("form") == "monomial"])

@@ -161,8 +161,17 @@ def element_loops(piece: Callable[..., Any], from_n: Callable[..., Any], uniform
                          f"{_arity(piece) - 1} coefficients, not {uniforms} uniforms and more; got uniforms={uniforms}")
     body = ["xi = clamp(x[i])", f"c = from_n({', '.join(['n[i]', 'xi', *es])})",
             f"out[i] = piece({', '.join(['xi', *(f'c[{j}]' for j in range(got)), *us])})"]
-    return _generate(f"{piece.__name__}_from_{from_n.__name__}", ["x", "n", "out", *es, *us], body, piece,
+    return _generate(_element_name(piece, from_n), ["x", "n", "out", *es, *us], body, piece,
                      {"piece": piece, "from_n": from_n})
+
+
+def _element_name(piece: Callable[..., Any], from_n: Callable[..., Any]) -> str:
+    """The element loop's name: the cache entry under the piece's file. A from_n of another module is named
+    with its module too: two modules' ``_from_n`` over one piece would otherwise share the cached loop."""
+    p, f = (getattr(g, "py_func", g) for g in (piece, from_n))
+    if f.__module__ == p.__module__:
+        return f"{p.__name__}_from_{f.__name__}"
+    return f"{p.__name__}_from_{f.__module__.rpartition('.')[2]}_{f.__name__}"
 
 
 @functools.cache
