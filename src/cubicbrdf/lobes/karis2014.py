@@ -22,8 +22,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .._checks import finish, keeps_masks, prepare, zero_outside
+from .lagarde2012 import _derivative as _sg_derivative
 from .lagarde2012 import _moment as _sg_moment
+from .lagarde2012 import _value as _sg_value
 from .model import LobeModel, shader_spec
 
 __all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
@@ -32,16 +34,17 @@ PHONG_APPROX_OFFSET = 0.775
 """The 0.775 added to n in Unreal's ``PhongApprox`` (Karis 2014)."""
 
 
-def _rate(n: np.ndarray, dtype: np.dtype) -> np.ndarray:
-    return to_dtype(np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET, dtype)
+def _rate(n: np.ndarray) -> np.ndarray:
+    """n + 0.775 in float64: one rounding, as on the host; the spherical Gaussian's n."""
+    return np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET
 
 
 def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return np.exp(-_rate(n, x.dtype) * (1 - x))
+    return _sg_value(x, _rate(n))  # exp(-(n + 0.775)(1 - x)): the spherical Gaussian at n + 0.775
 
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    return _rate(n, x.dtype) * _value(x, n)
+    return _sg_derivative(x, _rate(n))
 
 
 @keeps_masks
@@ -99,7 +102,7 @@ def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
     r"""Its first moment as a microfacet distribution, in closed form for every n: the spherical
     Gaussian's (:mod:`cubicbrdf.lobes.lagarde2012`) at :math:`n + 0.775`,
     :math:`\int_0^1 e^{-(n + 0.775)(1-x)}\,x\,dx`."""
-    return _sg_moment(n + PHONG_APPROX_OFFSET)
+    return _sg_moment(_rate(n))
 
 
 MODEL = LobeModel(
