@@ -23,7 +23,7 @@ os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM.s
 from cubicbrdf.render.image_diff import compose_grid, difference_map
 from cubicbrdf.render.cpu import render_cpu
 from cubicbrdf.render.gl import Renderer
-from cubicbrdf.render.mitsuba import render_mitsuba
+from cubicbrdf.render.mitsuba_backend import render_mitsuba
 from cubicbrdf.render.scene import Camera, Light, Material, Scene, SceneObject, Sphere, builtin_scene
 from cubicbrdf.render.tonemap import to_srgb8
 

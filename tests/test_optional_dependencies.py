@@ -180,7 +180,7 @@ def _mitsuba_backend():
 
 
 def _mitsuba_module():
-    from cubicbrdf.render.mitsuba import _mi
+    from cubicbrdf.render.mitsuba_backend import _mi
 
     _mi()
 

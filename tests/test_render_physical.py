@@ -163,7 +163,7 @@ def _gl_box_filtered(gl, scene):
 @pytest.mark.parametrize("name", ["spheres", "default"])
 @pytest.mark.parametrize("model", ["exact", "combined"])
 def test_rasteriser_agrees_with_mitsuba_within_the_monte_carlo_noise(gl, mitsuba, name, model):
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     scene = _physical(name, model)
     index, reference = _gl_box_filtered(gl, scene)
@@ -189,7 +189,7 @@ def test_rasteriser_agrees_with_mitsuba_within_the_monte_carlo_noise(gl, mitsuba
 @pytest.mark.slow
 @pytest.mark.gl
 def test_where_they_disagree_it_is_the_shadows_mitsuba_draws(gl, mitsuba):
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     scene = _physical("default", "exact")
     index, reference = _gl_box_filtered(gl, scene)
@@ -247,7 +247,7 @@ def test_cli_refuses_bad_mitsuba_options(tmp_path, monkeypatch, capsys, argv, me
 
 @pytest.mark.slow
 def test_the_path_integrator_adds_inter_reflections(mitsuba):
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     scene = _physical("default", "exact")
     direct = render_mitsuba(scene, 64, 36, spp=32, integrator="direct")
@@ -257,7 +257,7 @@ def test_the_path_integrator_adds_inter_reflections(mitsuba):
 
 
 def test_mitsuba_refuses_paper_shading_and_bad_spp(mitsuba):
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     with pytest.raises(ValueError, match="physical shading mode only"):
         render_mitsuba(builtin_scene("spheres"), 16, 9)
@@ -270,7 +270,7 @@ def test_mitsuba_refuses_paper_shading_and_bad_spp(mitsuba):
 @pytest.mark.parametrize("seed", [-1, 2.5, True, 2**32])
 def test_mitsuba_refuses_a_bad_seed(mitsuba, seed):
     """2.5 was truncated to 2 and -1 failed inside Mitsuba's parser."""
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     with pytest.raises(ValueError, match=rf"seed must be an integer within 0..4294967295, got {seed!r}"):
         render_mitsuba(_physical("spheres"), 8, 8, spp=1, seed=seed)
@@ -278,7 +278,7 @@ def test_mitsuba_refuses_a_bad_seed(mitsuba, seed):
 
 def test_mitsuba_takes_any_seed_of_32_bits(mitsuba):
     """seed 5000 made a pass seed (5000 x 1000003) beyond 32 bits: a TypeError deep in Dr.Jit."""
-    from cubicbrdf.render.mitsuba import render_mitsuba
+    from cubicbrdf.render.mitsuba_backend import render_mitsuba
 
     images = [render_mitsuba(_physical("spheres"), 8, 8, spp=2, seed=s).linear for s in (5000, 2**32 - 1, 5000)]
     assert all(np.all(np.isfinite(im)) for im in images)

@@ -266,7 +266,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 def _check_physical_options(args: argparse.Namespace) -> None:
     """--shading, --spp, --integrator, --mitsuba-variant: their combinations, before anything is rendered."""
-    from ..render.mitsuba import MAX_SPP
+    from ..render.mitsuba_backend import MAX_SPP
 
     mitsuba = args.backend == "mitsuba"
     if not mitsuba:
@@ -303,7 +303,7 @@ def _check_physical_options(args: argparse.Namespace) -> None:
 
 def _check_physical_exponents(scene, args: argparse.Namespace) -> None:
     """Physical shading needs each lobe's c_n (Mitsuba also its sampling table): the exponents they take, up front."""
-    from ..render.mitsuba import ObjectValueError, check_scene
+    from ..render.mitsuba_backend import ObjectValueError, check_scene
 
     try:
         check_scene(scene, sampling=args.backend == "mitsuba")

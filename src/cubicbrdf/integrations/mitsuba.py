@@ -278,7 +278,7 @@ def set_exponent_function(bsdf: Any, function: Any) -> None:
 
     ``uv`` (..., 2) are the surface's texture coordinates and ``normal`` (..., 3)
     its world-space normal, as numpy arrays; the result must be >= 1. This is
-    how :func:`cubicbrdf.render.mitsuba.render_mitsuba` follows an exponent
+    how :func:`cubicbrdf.render.mitsuba_backend.render_mitsuba` follows an exponent
     map exactly as the package's renderers sample it (c_n per point from
     :func:`cubicbrdf.physical.scale_interpolated`).
     """

@@ -87,9 +87,9 @@ class Backend:
     def __init__(self, kind: str, samples: int = 4, fallback: str | None = None, *, spp: int = 64,
                  integrator: str = "direct", variant: str = "llvm_ad_rgb") -> None:
         self.kind, self.fallback, self.renderer = kind, fallback, None
-        if kind == "mitsuba":  # the physical shading mode through Mitsuba 3 (render/mitsuba.py)
+        if kind == "mitsuba":  # the physical shading mode through Mitsuba 3 (render/mitsuba_backend.py)
             mitsuba = require("mitsuba", extra="mitsuba", feature="the mitsuba backend")
-            from .mitsuba import INTEGRATORS, MAX_SPP, VARIANTS
+            from .mitsuba_backend import INTEGRATORS, MAX_SPP, VARIANTS
 
             if isinstance(spp, bool) or not isinstance(spp, int) or not 1 <= spp <= MAX_SPP:
                 raise ValueError(f"spp must be an integer within 1..{MAX_SPP}, got {spp!r}")
@@ -120,7 +120,7 @@ class Backend:
             frame = self.renderer.render(scene, width, height)
             return frame.linear, frame.object_index
         if self.kind == "mitsuba":
-            from .mitsuba import render_mitsuba
+            from .mitsuba_backend import render_mitsuba
 
             frame = render_mitsuba(scene, width, height, spp=self.spp, integrator=self.integrator, variant=self.variant)
             return frame.linear, frame.object_index
@@ -153,7 +153,7 @@ def open_backend(kind: str = "auto", scene: Any = None, samples: int = 4, **mits
         spheres; ``auto``: GL, and without GL the CPU where it can draw
         ``scene`` (the reason is kept in :attr:`Backend.fallback`);
         ``mitsuba``: Mitsuba 3 (the physical shading mode only;
-        :mod:`cubicbrdf.render.mitsuba`).
+        :mod:`cubicbrdf.render.mitsuba_backend`).
     samples : int
         MSAA samples for GL (a power of two the context supports).
     **mitsuba

@@ -188,7 +188,7 @@ def check_scene(scene: Scene, *, sampling: bool = True) -> None:
     >>> check_scene(builtin_scene("spheres").with_overrides("poly8", 2e8))
     Traceback (most recent call last):
     ...
-    cubicbrdf.render.mitsuba.ObjectValueError: objects[0] (poly8, n = 2e+08): n must be <= 1e+08 for method 'poly8' (its integral is taken by quadrature in float64), got 200000000.0
+    cubicbrdf.render.mitsuba_backend.ObjectValueError: objects[0] (poly8, n = 2e+08): n must be <= 1e+08 for method 'poly8' (its integral is taken by quadrature in float64), got 200000000.0
     """
     from ..physical.bsdf import LocalBSDF
 
