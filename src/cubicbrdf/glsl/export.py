@@ -201,6 +201,24 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
     >>> "static inline float cubicbrdf_exact" in export_source("exact", "c")
     True
     """
+    fmt, cosine, model, is_all, exponent_map = _check_request(model, fmt, shader, cosine, exponent_map)
+    if fmt == "json":
+        return _json_table(model, is_all, table)
+    if fmt in ("brdf-explorer", "threejs-webgpu", "javascript", "threejs"):
+        return _from_n_export(model, fmt, table)
+    if fmt == "wgsl":
+        return _wgsl_export(model, shader, table, cosine, exponent_map)
+    return _shading_language_export(model, fmt, is_all, shader, table, cosine, exponent_map)
+
+
+def _check_request(model: str, fmt: str, shader: bool, cosine: str,
+                   exponent_map: str | None) -> tuple[str, str, str, bool, str | None]:
+    """The checks every format shares: ``(fmt, cosine, model key, is_all, exponent_map)``, normalised.
+
+    A form (``combined:monomial``) only in :data:`FORM_FORMATS`; ``shader``
+    only for the dialects with an example shader and one model; an exponent
+    map only with ``shader``.
+    """
     fmt = check_choice(fmt, EXPORT_FORMATS, what="format")
     cosine = check_choice(cosine, ("blinn", "phong"), what="cosine")
     is_all = normalise_name(model, "model") == "all"
@@ -220,49 +238,63 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
         exponent_map = check_choice(exponent_map, EXPONENT_CONVENTIONS, what="exponent map convention")
         if not shader:
             raise ValueError(f"an exponent map ({exponent_map!r}) is for the example shader: it needs --shader")
-    if fmt == "json":
-        if table is False:
-            raise ValueError("format 'json' is the coefficient table; table=False contradicts it")
-        if not is_all and model not in models_tagged("paper"):  # the table is the paper's pieces', one for all
-            raise ValueError(f"format 'json' is the coefficient table of {', '.join(models_tagged('paper'))}; "
-                             f"model {model!r} has none (it computes its coefficients from n)")
-        from ..tables import TABLE_COLUMNS, coefficient_table
+    return fmt, cosine, model, is_all, exponent_map
 
-        rows = coefficient_table(TABLE_N_MAX)
-        doc = {"model": model, "columns": TABLE_COLUMNS,
-               "rows": [{k: float(r[k]) for k in rows.dtype.names} for r in rows]}
-        return json.dumps(doc, indent=1) + "\n"
+
+def _json_table(model: str, is_all: bool, table: bool | None) -> str:
+    """Format ``json``: the paper's coefficient table for n in [1, :data:`TABLE_N_MAX`], one for all its pieces."""
+    if table is False:
+        raise ValueError("format 'json' is the coefficient table; table=False contradicts it")
+    if not is_all and model not in models_tagged("paper"):  # the table is the paper's pieces', one for all
+        raise ValueError(f"format 'json' is the coefficient table of {', '.join(models_tagged('paper'))}; "
+                         f"model {model!r} has none (it computes its coefficients from n)")
+    from ..tables import TABLE_COLUMNS, coefficient_table
+
+    rows = coefficient_table(TABLE_N_MAX)
+    doc = {"model": model, "columns": TABLE_COLUMNS,
+           "rows": [{k: float(r[k]) for k in rows.dtype.names} for r in rows]}
+    return json.dumps(doc, indent=1) + "\n"
+
+
+def _from_n_export(model: str, fmt: str, table: bool | None) -> str:
+    """The formats that compute the coefficients from n and so take no table: a BRDF Explorer file, ES modules."""
     if fmt == "brdf-explorer":
         from .brdf_explorer import brdf_file
 
         if table:
             raise ValueError("a BRDF Explorer file computes its coefficients from n; it takes no table")
         return brdf_file(model)
+    if table:
+        raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")
     if fmt == "threejs-webgpu":  # an ES module of TSL functions over the wgsl and glsl-es exports
-        if table:
-            raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")
         from .threejs_webgpu import threejs_webgpu_module
 
         return threejs_webgpu_module(model)
-    if fmt in ("javascript", "threejs"):  # ES modules: coefficients from n, in JavaScript or in the shader
-        if table:
-            raise ValueError(f"format {fmt!r} computes its coefficients from n; it takes no table")
-        if fmt == "javascript":
-            from .javascript import javascript_module
+    # ES modules: coefficients from n, in JavaScript or in the shader
+    if fmt == "javascript":
+        from .javascript import javascript_module
 
-            return javascript_module(model)
-        from .threejs import threejs_module
+        return javascript_module(model)
+    from .threejs import threejs_module
 
-        return threejs_module(model)
-    if fmt == "wgsl":
-        if table:
-            raise ValueError("format 'wgsl' has no coefficient table: coefficients come from the host "
-                             "(shader_uniforms) or from n in the shader (from_n); leave out --table (table=True)")
-        from .wgsl_export import wgsl_library_export, wgsl_shader
+    return threejs_module(model)
 
-        if shader:
-            return wgsl_shader(model, cosine, exponent_map)
-        return wgsl_library_export(model)
+
+def _wgsl_export(model: str, shader: bool, table: bool | None, cosine: str, exponent_map: str | None) -> str:
+    """Format ``wgsl``: the library, or with ``shader`` a vertex + fragment module; never a table."""
+    if table:
+        raise ValueError("format 'wgsl' has no coefficient table: coefficients come from the host "
+                         "(shader_uniforms) or from n in the shader (from_n); leave out --table (table=True)")
+    from .wgsl_export import wgsl_library_export, wgsl_shader
+
+    if shader:
+        return wgsl_shader(model, cosine, exponent_map)
+    return wgsl_library_export(model)
+
+
+def _shading_language_export(model: str, fmt: str, is_all: bool, shader: bool, table: bool | None,
+                             cosine: str, exponent_map: str | None) -> str:
+    """glsl, glsl-es, hlsl, c and cuda: the function library (the table by default only in C and CUDA) or a shader."""
     if table and not is_all and not any(SHADER_LOBES[k].struct in _TABLE_FIELDS for k in _keys(model)):
         tabulated = ", ".join(models_tagged("paper"))
         raise ValueError(f"model {model!r} has no coefficient table (tabulated: {tabulated}); "
@@ -280,4 +312,3 @@ def export_source(model: str, fmt: str, *, shader: bool = False, table: bool | N
         return cuda_header(_c_header(body, keys))
     prefix = "precision highp float;\n\n" if fmt == "glsl-es" else ""
     return _header(fmt, keys) + prefix + body + "\n"
-
