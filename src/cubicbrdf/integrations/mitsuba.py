@@ -142,6 +142,84 @@ def _number(value: Any, name: str) -> float:
     return float(value)
 
 
+def _check_properties(props: Any) -> tuple[str, dict[str, float], bool, str]:
+    """``(method, options, drop_in, cosine)`` of the plugin's properties; a bad one is an error naming it.
+
+    Also checks a constant reflectance lies in [0, 1] (textures are clipped
+    per point where they are evaluated).
+    """
+    method = props.get("method", "exact")
+    options = {"k": _number(props["k"], "k")} if "k" in props.keys() else {}
+    resolve_model(method, options)  # errors name the method and options
+    drop_in = props.get("drop_in", False)
+    if not isinstance(drop_in, bool):  # bool("no") is True
+        raise TypeError(f"cubicbrdf BSDF: drop_in must be a boolean, got {drop_in!r}")
+    for name in ("specular_reflectance", "diffuse_reflectance"):
+        value = props.get(name, 0.0)
+        if isinstance(value, (int, float)) and not 0 <= value <= 1:  # NaN fails too
+            raise ValueError(f"cubicbrdf BSDF: {name} must lie in [0, 1], got {value!r}")
+    cosine = props.get("cosine", "blinn")
+    if cosine not in ("blinn", "phong"):
+        raise ValueError(f"cubicbrdf BSDF: cosine must be 'blinn' or 'phong', got {cosine!r}")
+    return method, options, drop_in, cosine
+
+
+def _constant_exponent(value: Any, local: LocalBSDF) -> float:
+    """A constant ``n`` property, checked (finite, >= 1), with ``local``'s c_n computed once, at load time."""
+    n = _number(value, "n")
+    if not (np.isfinite(n) and n >= 1):
+        raise ValueError(f"cubicbrdf BSDF: n must be a finite real number >= 1, got {n!r}")
+    local.scale(n)  # raises here, while the scene loads, for an n the lobe's c_n cannot take
+    return n
+
+
+def _component_flags(spatially_varying: bool) -> list[Any]:
+    """Mitsuba's flags of the two components: 0 the glossy lobe, 1 the diffuse one, front side only."""
+    glossy = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide
+    diffuse = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
+    if spatially_varying:
+        glossy = glossy | mi.BSDFFlags.SpatiallyVarying
+    return [glossy, diffuse]
+
+
+def _exponents(bsdf: Any, si: Any, width: int, active: Any) -> Any:
+    """n at the shading points ``si``: from :func:`set_exponent_function`'s function, the constant or the texture.
+
+    A texture value below 1 at an active point is an error (a texture of n
+    is not clamped); the function's non-finite or < 1 values are points
+    that are no surface (inactive lanes) and become 1.
+    """
+    function = getattr(bsdf, "n_function", None)
+    if function is not None:
+        uv = np.stack([_to_numpy(si.uv.x, width), _to_numpy(si.uv.y, width)], axis=-1)
+        n = np.asarray(function(uv, _vector(si.n, width)), dtype=np.float64)
+        return np.where(np.isfinite(n) & (n >= 1), n, 1.0)
+    if bsdf.n_texture is None:
+        return bsdf.n_value
+    raw = _to_numpy(bsdf.n_texture.eval_1(si, active), width)
+    bad = _mask(active, width) & ~(raw >= 1 - 1e-6)  # NaN too; inactive lanes may hold anything
+    if np.any(bad):
+        raise ValueError(f"cubicbrdf BSDF: the n texture gives n = {float(raw[bad].flat[0])!r} at a "
+                         f"shading point; n must be >= 1 (a texture of n is not clamped)")
+    return np.maximum(raw, 1.0)  # the texture filter's float32 rounding just below n = 1
+
+
+def _sample_record(wo: np.ndarray, pdf: np.ndarray, specular: np.ndarray, width: int) -> Any:
+    """Mitsuba's ``BSDFSample3f`` for ``width`` sampled directions, with the component each one chose."""
+    bs = dr.zeros(mi.BSDFSample3f, width) if _jit() else mi.BSDFSample3f()
+    bs.wo = mi.Vector3f(_float(wo[..., 0]), _float(wo[..., 1]), _float(wo[..., 2]))
+    bs.pdf = _float(pdf)
+    bs.eta = 1.0
+    glossy, diffuse = int(mi.BSDFFlags.GlossyReflection), int(mi.BSDFFlags.DiffuseReflection)
+    kinds = np.where(specular, glossy, diffuse).astype(np.uint32)
+    component = np.where(specular, 0, 1).astype(np.uint32)
+    if _jit():
+        bs.sampled_type, bs.sampled_component = mi.UInt32(kinds), mi.UInt32(component)
+    else:
+        bs.sampled_type, bs.sampled_component = int(kinds), int(component)
+    return bs
+
+
 def _bsdf_class() -> type:
     """The plugin class for the current variant (mi.BSDF is per variant)."""
     variant = mi.variant()
@@ -153,55 +231,22 @@ def _bsdf_class() -> type:
 
         def __init__(self, props: Any) -> None:
             mi.BSDF.__init__(self, props)
-            method = props.get("method", "exact")
-            options = {"k": _number(props["k"], "k")} if "k" in props.keys() else {}
-            model, _ = resolve_model(method, options)  # errors name the method and options
-            self.method = method
-            drop_in = props.get("drop_in", False)
-            if not isinstance(drop_in, bool):  # bool("no") is True
-                raise TypeError(f"cubicbrdf BSDF: drop_in must be a boolean, got {drop_in!r}")
-            for name in ("specular_reflectance", "diffuse_reflectance"):  # a constant out of range is an error;
-                value = props.get(name, 0.0)                                 # textures are clipped per point
-                if isinstance(value, (int, float)) and not 0 <= value <= 1:  # NaN fails too
-                    raise ValueError(f"cubicbrdf BSDF: {name} must lie in [0, 1], got {value!r}")
-            cosine = props.get("cosine", "blinn")
-            if cosine not in ("blinn", "phong"):
-                raise ValueError(f"cubicbrdf BSDF: cosine must be 'blinn' or 'phong', got {cosine!r}")
-            self.local = LocalBSDF(method, options, drop_in, cosine)
+            self.method, options, drop_in, cosine = _check_properties(props)
+            self.local = LocalBSDF(self.method, options, drop_in, cosine)
             n = props.get("n", 100.0)
             if isinstance(n, mi.Texture):
                 self.n_texture, self.n_value = n, None
             else:
-                n = _number(n, "n")
-                if not (np.isfinite(n) and n >= 1):
-                    raise ValueError(f"cubicbrdf BSDF: n must be a finite real number >= 1, got {n!r}")
-                self.n_texture, self.n_value = None, n
-                self.local.scale(n)  # c_n once, at load time (and its errors)
+                self.n_texture, self.n_value = None, _constant_exponent(n, self.local)
             self.specular = props.get_texture("specular_reflectance", 0.04)
             self.diffuse = props.get_texture("diffuse_reflectance", 0.0)
-            glossy = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide
-            diffuse = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
-            if self.n_texture is not None or not isinstance(self.specular, mi.Texture):
-                glossy = glossy | mi.BSDFFlags.SpatiallyVarying
-            self.m_components = [glossy, diffuse]
-            self.m_flags = glossy | diffuse
+            self.m_components = _component_flags(self.n_texture is not None
+                                                 or not isinstance(self.specular, mi.Texture))
+            self.m_flags = self.m_components[0] | self.m_components[1]
 
         # -- helpers ------------------------------------------------------------------------------
         def _inputs(self, ctx, si, width, active):
-            function = getattr(self, "n_function", None)
-            if function is not None:
-                uv = np.stack([_to_numpy(si.uv.x, width), _to_numpy(si.uv.y, width)], axis=-1)
-                n = np.asarray(function(uv, _vector(si.n, width)), dtype=np.float64)
-                n = np.where(np.isfinite(n) & (n >= 1), n, 1.0)  # points that are no surface (inactive lanes)
-            elif self.n_texture is None:
-                n = self.n_value
-            else:
-                raw = _to_numpy(self.n_texture.eval_1(si, active), width)
-                bad = _mask(active, width) & ~(raw >= 1 - 1e-6)  # NaN too; inactive lanes may hold anything
-                if np.any(bad):
-                    raise ValueError(f"cubicbrdf BSDF: the n texture gives n = {float(raw[bad].flat[0])!r} at a "
-                                     f"shading point; n must be >= 1 (a texture of n is not clamped)")
-                n = np.maximum(raw, 1.0)  # the texture filter's float32 rounding just below n = 1
+            n = _exponents(self, si, width, active)
             spec = self.specular.eval(si, active)
             diff = self.diffuse.eval(si, active)
             f0 = np.clip(_vector(_as_xyz(spec), width), 0, 1)
@@ -237,18 +282,7 @@ def _bsdf_class() -> type:
             u = [np.clip(_to_numpy(s, width), 0, np.nextafter(1.0, 0)) for s in (sample1, sample2.x, sample2.y)]
             wo, pdf, weight, specular = self.local.sample(_vector(si.wi, width), *u, n, f0, rho, parts)
             mask = _mask(active, width) & (pdf > 0)
-            bs = dr.zeros(mi.BSDFSample3f, width) if _jit() else mi.BSDFSample3f()
-            bs.wo = mi.Vector3f(_float(wo[..., 0]), _float(wo[..., 1]), _float(wo[..., 2]))
-            bs.pdf = _float(pdf * mask)
-            bs.eta = 1.0
-            glossy, diffuse = int(mi.BSDFFlags.GlossyReflection), int(mi.BSDFFlags.DiffuseReflection)
-            kinds = np.where(specular, glossy, diffuse).astype(np.uint32)
-            component = np.where(specular, 0, 1).astype(np.uint32)
-            if _jit():
-                bs.sampled_type, bs.sampled_component = mi.UInt32(kinds), mi.UInt32(component)
-            else:
-                bs.sampled_type, bs.sampled_component = int(kinds), int(component)
-            return bs, _colour(weight * mask[..., None])
+            return _sample_record(wo, pdf * mask, specular, width), _colour(weight * mask[..., None])
 
         def traverse(self, callback):
             pass
