@@ -39,8 +39,8 @@ def _tolerance(name: str, n, x: np.ndarray, ref: np.ndarray):
     as for their shader functions with host coefficients (tests/test_export.py)."""
     from test_export import _tolerance as gl_tolerance
 
-    kernel = LOBE_METHODS[name].kernel
-    return gl_tolerance(kernel, None, n, x, ref) if kernel in ("exact", "power_k") else BOUND
+    glsl = LOBE_METHODS[name].glsl  # the shader file: power-k's presets share power_k's
+    return gl_tolerance(glsl, None, n, x, ref) if glsl in ("exact", "power_k") else BOUND
 
 
 def _reference(name: str, x32: np.ndarray, n32: np.ndarray) -> np.ndarray:
@@ -167,7 +167,7 @@ def _check(name: str, got: np.ndarray, x: np.ndarray, n: np.ndarray) -> float:
     bad = (err > tol) & keep
     assert not bad.any(), (name, float(n[bad][0]), float(x[bad][0]), float(err[bad].max()))
     worst = float(err[keep].max())
-    if LOBE_METHODS[name].kernel not in ("exact", "power_k"):
+    if LOBE_METHODS[name].glsl not in ("exact", "power_k"):
         assert worst <= BOUND, (name, worst)
     return worst
 
@@ -180,7 +180,7 @@ def test_gl_lobe_with_in_shader_coefficients_matches_float64(evaluator, gl, name
 
 # GL's pow(x, 1.0) is exp2(log2(x)), not exactly x: the models without transcendental functions
 @pytest.mark.parametrize("name", [m for m in WITH_FROM_N if LOBE_METHODS[m].exact_at_one
-                                  and LOBE_METHODS[m].kernel not in ("exact", "power_k")])
+                                  and LOBE_METHODS[m].glsl not in ("exact", "power_k")])
 def test_gl_lobe_is_exactly_x_at_n_one(evaluator, gl, name):
     x = np.linspace(0.5 if name == "cubic" else 0, 1, 4097).astype(np.float32)
     assert np.array_equal(_gl_lobe(evaluator, name, x, np.ones_like(x)), x.astype(np.float64))

@@ -6,7 +6,7 @@ unit is a subpackage (``cubicbrdf.render``) or a top-level module
 (``cubicbrdf.tables``); each unit may import only units on a lower layer of
 :data:`LAYERS`, and no set of modules may import each other in a circle.
 Imports by name at run time (``importlib.import_module``: the dispatcher's
-kernel modules, a model registered from a file) are not seen here.
+kernel builder, a model registered from a file) are not seen here.
 """
 
 from __future__ import annotations

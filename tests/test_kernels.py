@@ -22,7 +22,8 @@ from cubicbrdf import LOBE_METHODS, kernels, lobe, lobe_derivative, split_point
 
 from _support import model_forms, model_names, model_variants, variant_id, variant_params
 import numba  # a hard dependency: a broken numba must fail, not skip
-from cubicbrdf.kernels import _common  # noqa: E402  (needs numba)
+from cubicbrdf.kernels import _build, _common  # noqa: E402  (needs numba)
+from cubicbrdf.lobes import resolve_model
 
 # Every form of every registered model (presets such as power_k8 included): a new
 # model gets the whole matrix below without editing this file.
@@ -34,13 +35,13 @@ DTYPES = [np.float32, np.float64]
 # asserted); exact and sg differ by an ulp of pow/exp. power-k amplifies one
 # ulp of numpy's SIMD arcsin/cos by the scale sqrt(n/k) and by k: ~5e-7, the
 # model's own float32 conditioning (numpy's float32 vs float64: < 1e-6 too).
-# Keyed by kernel module, so every preset of power-k (and any model sharing its kernel) gets it.
-F32_TOL = {"power_k": 1e-6}
+# Keyed by kernel declaration, so every preset of power-k (and any model sharing its kernel) gets it.
+F32_TOL = [(LOBE_METHODS["power_k"].kernel, 1e-6)]
 F32_STABLE_TOL = 2e-7
 
 
 def _f32_tol(method):
-    return F32_TOL.get(LOBE_METHODS[method].kernel, F32_STABLE_TOL)
+    return next((tol for kernel, tol in F32_TOL if LOBE_METHODS[method].kernel is kernel), F32_STABLE_TOL)
 
 
 def _assert_close(got, want, method, dtype):
@@ -80,8 +81,8 @@ PER_ELEMENT_F32_BOUND = 2e-6
 
 def _per_element_float32(method, options):
     """Whether an array n in float32 takes the in-shader coefficient forms (not the host's values)."""
-    module = kernels.load(LOBE_METHODS[method].kernel)
-    return options.get("form") != "monomial" and getattr(module, "FLOAT32_FROM_N", False)
+    model, resolved = resolve_model(method, options)
+    return options.get("form") != "monomial" and getattr(model.compiled_kernel(resolved), "float32_from_n", False)
 
 
 def _zone(method, x, n):
@@ -313,7 +314,7 @@ def test_bad_arguments_give_the_numpy_backend_errors():
 # ---------------------------------------------------------------- coefficients are runtime values
 def test_one_compiled_kernel_serves_every_n():
     # The coefficients are arguments, not literals: new n values compile nothing.
-    kernel = kernels.load("combined").stable_kernel.serial  # 64 values: the serial loop
+    kernel = _build.loops_of(LOBE_METHODS["combined"].kernel["stable"]).serial  # 64 values: the serial loop
     x = np.linspace(0, 1, 64, dtype=np.float32)
     lobe(x, 3.0, backend="numba")
     before = len(kernel.signatures)
@@ -323,30 +324,50 @@ def test_one_compiled_kernel_serves_every_n():
 
 
 # ---------------------------------------------------------------- the loop factory
-def _kernel_modules():
+def _declared_kernels():
+    """Every Kernel a registered model declares, one per variant (power-k's two by k)."""
+    out = {}
+    for method, options in model_variants(lambda model: model.kernel is not None):
+        model, resolved = resolve_model(method, options)
+        for k in ({resolved.get("k")} | {2.0, 20.0} if "k" in resolved else {None}):
+            spec = model.compiled_kernel(resolved if k is None else {**resolved, "k": k})
+            out.setdefault(id(spec), pytest.param(spec, id=f"{variant_id(method, options)}-{spec.piece.__name__}"))
+    return list(out.values())
+
+
+@pytest.mark.parametrize("spec", _declared_kernels())
+def test_kernel_pieces_write_no_loops_and_need_no_numba(spec):
+    # loops come from kernels/_loops.py: a model declares scalar pieces only, as plain functions
+    import ast
+    import inspect
+    import textwrap
+
+    for func in (spec.piece, spec.from_n):
+        if func is None:
+            continue
+        assert not hasattr(func, "py_func"), f"{func.__qualname__} is compiled already; declare a plain function"
+        tree = ast.parse(textwrap.dedent(inspect.getsource(func)))
+        loops = [f"line {node.lineno}" for node in ast.walk(tree) if isinstance(node, (ast.For, ast.While))]
+        assert not loops, f"{func.__qualname__} writes its own loop ({', '.join(loops)}); kernels._loops makes them"
+
+
+def test_kernels_hold_no_model_modules():
+    # a model's kernel is built from its module's declaration: kernels/ keeps only what every kernel shares
     from pathlib import Path
 
-    return sorted(p for p in Path(kernels.__file__).parent.glob("*.py") if p.stem not in ("_loops", "_common"))
-
-
-@pytest.mark.parametrize("path", _kernel_modules(), ids=lambda p: p.stem)
-def test_kernel_modules_write_no_loops(path):
-    # loops come from kernels/_loops.py: a kernel module declares scalar pieces only
-    import ast
-
-    tree = ast.parse(path.read_text())
-    loops = [f"line {node.lineno}" for node in ast.walk(tree) if isinstance(node, ast.For)]
-    assert not loops, f"{path.name} writes its own loop ({', '.join(loops)}); use kernels._loops"
+    stems = {p.stem for p in Path(kernels.__file__).parent.glob("*.py")}
+    assert stems == {"__init__", "_build", "_common", "_from_n", "_loops"}
 
 
 def test_the_factory_makes_one_serial_and_one_threaded_loop_per_piece():
-    from cubicbrdf.kernels import _loops, tail
+    from cubicbrdf.kernels import _loops
+    from cubicbrdf.lobes import tail
 
-    loops = _loops.uniform_loops(tail.stable_piece)
-    assert loops is tail.stable_kernel  # generated once per piece
+    loops = _loops.uniform_loops(_build.jit_piece(tail.stable_piece))
+    assert loops is _build.loops_of(tail.KERNELS["stable"])  # generated once per piece
     assert loops.serial.targetoptions["parallel"] is False and loops.parallel.targetoptions["parallel"] is True
     # compiled under the piece's file (numba's disk cache follows that file), one cache entry each
-    assert loops.serial.py_func.__code__.co_filename == tail.stable_piece.py_func.__code__.co_filename
+    assert loops.serial.py_func.__code__.co_filename == tail.stable_piece.__code__.co_filename
     assert loops.serial.__name__ != loops.parallel.__name__
     x = np.array([-1.0, 0.0, 0.3, 0.9, 1.0, 2.0, np.nan])
     a, b = np.empty_like(x), np.empty_like(x)
@@ -381,10 +402,11 @@ def test_element_loops_pass_constants_and_uniforms_in_order():
 def test_one_piece_with_two_modules_from_n_of_one_name_makes_two_loops():
     # sg's piece under phong_approx's _from_n (-(n + 0.775)): both modules name their from_n _from_n, and with
     # one loop name the disk cache handed the second the first's compiled loop (it computed sg)
-    from cubicbrdf.kernels import _loops, karis2014, lagarde2012
+    from cubicbrdf.kernels import _loops
+    from cubicbrdf.lobes import karis2014, lagarde2012
 
-    shared = _loops.element_loops(lagarde2012._sg, karis2014._from_n)
-    assert shared.serial is not lagarde2012.element_kernel.serial
+    shared = _loops.element_loops(_build.jit_piece(lagarde2012._sg), _build.jit_piece(karis2014._from_n))
+    assert shared.serial is not _build.loops_of(lagarde2012.KERNEL, per_element=True).serial
     x, n = np.linspace(0.5, 1.0, 64), np.full(64, 25.0)
     out = np.empty_like(x)
     shared.serial(x, n, out)
@@ -426,17 +448,17 @@ def test_derivatives_run_on_numpy():
 
 @pytest.fixture
 def loads(monkeypatch):
-    """Record every kernel module that the dispatcher loads."""
+    """Record every model whose compiled kernel the dispatcher asks for."""
     from cubicbrdf.lobes import _backends
 
     seen = []
-    real = _backends.load
+    real = _backends.compiled
 
-    def spy(name):
-        seen.append(name)
-        return real(name)
+    def spy(model):
+        seen.append(model.name)
+        return real(model)
 
-    monkeypatch.setattr(_backends, "load", spy)
+    monkeypatch.setattr(_backends, "compiled", spy)
     return seen
 
 
@@ -450,7 +472,7 @@ def test_auto_uses_numpy_for_small_and_kernels_for_large_input(loads):
     lobe(small[:1], np.full(kernels.AUTO_MIN_SIZE, 25.0), method="tail")  # large through n
     lobe(small[:512, None], np.full(128, 25.0), method="sg")  # large only once broadcast
     lobe(large, 25.0, method="power_k2")
-    assert loads == ["combined", "tail", "lagarde2012", "power_k"]
+    assert loads == ["combined", "tail", "sg", "power_k2"]
     assert lobe(large, 25.0, backend="numpy").dtype == np.float32 and len(loads) == 4
 
 
@@ -475,14 +497,18 @@ def test_a_model_without_kernel_runs_on_numpy_under_auto():
         lobes._kernel_for(model, "numba", x, np.asarray(25.0))
 
 
-@pytest.mark.parametrize("method", model_names())
-def test_models_name_their_kernel_modules(method):
-    # Every model has a compiled kernel, or says why not (kernel_reason, the model unit's field).
-    model = LOBE_METHODS[method]
+@pytest.mark.parametrize("method, options", CASES)
+def test_models_declare_their_kernels(method, options):
+    # Every model declares a compiled kernel, or says why not (kernel_reason, the model unit's field).
+    from cubicbrdf.lobes.model import Kernel
+
+    model, resolved = resolve_model(method, options)
     if model.kernel is None:
         assert getattr(model, "kernel_reason", None), f"{method} has no kernel and says not why"
         return
-    assert callable(kernels.load(model.kernel)._value), method
+    spec = model.compiled_kernel(resolved)
+    assert isinstance(spec, (Kernel, str)), (method, spec)
+    assert callable(_build.compiled(model)), method
 
 
 def test_threads_sets_and_restores_the_thread_count():

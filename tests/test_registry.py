@@ -19,7 +19,7 @@ from _reference import mp_reference
 from _support import variant_params
 from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_uniforms
 from cubicbrdf.lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name, variants
-from cubicbrdf.lobes.model import TAGS, unregister
+from cubicbrdf.lobes.model import TAGS, Kernel, unregister
 
 BUILT_IN = tuple(LOBE_METHODS)
 
@@ -29,13 +29,12 @@ def test_every_model_has_every_artefact(name):
     model = LOBE_METHODS[name]
     # a kernel, or a stated reason
     assert model.kernel is not None or model.kernel_reason
-    if model.kernel is not None:
-        from cubicbrdf import kernels
-
-        assert hasattr(kernels.load(model.kernel), "_value")
     source = glsl_source(model.glsl)
     for form, spec in model.shaders.items():
         key = model_key(name, {"form": form})
+        if model.kernel is not None:  # its declaration: plain functions, compiled by cubicbrdf.kernels
+            kernel = model.compiled_kernel(model.resolve_options({"form": form} if form else {}))
+            assert isinstance(kernel, Kernel) and not hasattr(kernel.piece, "py_func"), (key, kernel)
         # the shader struct has exactly the coefficient record's fields, in order
         struct = re.search(rf"^struct {spec.struct} \{{(.*?)^\}};", source, re.M | re.S)
         assert struct, (key, spec.struct)
@@ -114,9 +113,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from cubicbrdf.kernels._common import JIT, at, clamp, launch
-from cubicbrdf.lobes import LobeModel, shader_spec
-from numba import njit, prange
+from cubicbrdf.lobes import Kernel, LobeModel, shader_spec
 
 
 class Mypow(NamedTuple):
@@ -136,21 +133,14 @@ def derivative(x, n):
     return (n * np.power(x, n - 1)).astype(x.dtype)
 
 
-@njit(**JIT)
-def kernel(x, out, serial, n):
-    for i in prange(x.size):
-        v = clamp(x[i])
-        out[i] = np.exp2(at(n, i) * np.log2(v)) if v > 0 else v * 0
-
-
-def _value(x, n):
-    return launch(x, n, kernel, (n,))
+def piece(x, n):  # compiled by cubicbrdf.kernels on first use: no numba import here
+    return np.exp2(n * np.log2(x)) if x > 0 else x * 0
 
 
 MODEL = LobeModel(
     "mypow", value, derivative, "x^n via exp2", "the registry test",
     shaders={"": shader_spec("mypow_lobe", "MypowLobe", coefficients, Mypow, "mypow_from_n")},
-    glsl="GLSL_PATH", kernel="mypow", tags={"whole_lobe", "demo"}, colours={"": "tab:cyan"},
+    glsl="GLSL_PATH", kernel=Kernel(piece), tags={"whole_lobe", "demo"}, colours={"": "tab:cyan"},
 )
 '''
 
@@ -319,11 +309,22 @@ def test_a_model_file_shadows_no_module(tmp_path, stem):
         sys.modules.pop(private, None)
 
 
-def test_a_kernel_named_by_the_file_stem_still_loads(mypow):
-    """The spelling before private module names (kernel = the file's stem) names the file's own module."""
-    assert mypow.kernel.startswith("cubicbrdf.lobes._outside_mypow_")
-    x = np.linspace(0, 1, 64)
-    np.testing.assert_allclose(cubicbrdf.lobe(x, 25.0, "mypow", backend="numba"), x ** 25, atol=1e-12)
+def test_a_kernel_named_by_the_file_stem_still_loads(tmp_path):
+    """A kernel written by hand: ``kernel`` names a module with ``_value``; the file's stem names the file itself."""
+    import sys
+
+    py = tmp_path / "byhand.py"
+    py.write_text("from dataclasses import replace\nimport numpy as np\nfrom cubicbrdf import LOBE_METHODS\n"
+                  "def _value(x, n):\n    return np.clip(x, 0, 1) ** n * 0.5\n"
+                  "MODEL = replace(LOBE_METHODS['exact'], name='byhand', kernel='byhand')\n")
+    (model,) = cubicbrdf.register_model(py)
+    try:
+        assert model.kernel.startswith("cubicbrdf.lobes._outside_byhand_")
+        x = np.linspace(0, 1, 64)
+        np.testing.assert_array_equal(cubicbrdf.lobe(x, 25.0, "byhand", backend="numba"), x ** 25 * 0.5)
+    finally:
+        unregister("byhand")
+        sys.modules.pop(model.kernel, None)
 
 
 RESERVED = ["all", "constructor", "prototype", "__proto__", "toString", "hasOwnProperty", "_private", "two__words",

@@ -314,7 +314,7 @@ def _run(gpu, library: str) -> tuple[dict, np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _tolerance(name: str, x: np.ndarray, n: np.ndarray, ref: np.ndarray):
-    kernel = LOBE_METHODS["power_k" if name == "power_k_k3" else name].kernel
+    kernel = LOBE_METHODS["power_k" if name == "power_k_k3" else name].glsl  # power-k's presets share its file
     if kernel == "exact":
         with np.errstate(divide="ignore"):
             arg = np.abs(n * np.log2(x))

@@ -221,7 +221,7 @@ def _throughput(cp: Any, module: Any, config: GPUBenchConfig) -> dict[str, Any]:
         launches[method]()
         got = cp.asnumpy(y[:sample]).astype(np.float64)
         ref = lobe(x64, config.n, method)
-        keep = (x64**config.n >= 0.5) if get_model(method).kernel == "cubic" else np.ones(sample, bool)
+        keep = (x64**config.n >= 0.5) if get_model(method).name == "cubic" else np.ones(sample, bool)
         out[method] = {
             "values_per_s": config.size / times[method], "ms": times[method] * 1e3,
             "ratio_to_powf": times[method] / times["powf"], "ratio_to_fast_powf": times[method] / times["__powf"],

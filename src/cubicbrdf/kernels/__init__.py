@@ -1,8 +1,9 @@
-r"""Compiled CPU kernels (numba), one module per lobe model, as in :mod:`cubicbrdf.lobes`.
+r"""Compiled CPU kernels (numba), built from what each model of :mod:`cubicbrdf.lobes` declares.
 
-Each module declares, for its model (and each ``form`` where the model has
-one), the lobe at one value as a scalar piece; :mod:`cubicbrdf.kernels._loops`
-makes from it the fused loops (one thread, and numba's thread pool) that clamp
+Each model module declares, for its model (and each ``form`` where the model
+has one), the lobe at one value as a scalar piece, a plain function
+(:class:`~cubicbrdf.lobes.model.Kernel`); :mod:`cubicbrdf.kernels._build`
+compiles it and :mod:`cubicbrdf.kernels._loops` makes from it the fused loops (one thread, and numba's thread pool) that clamp
 x to [0, 1] (NaN stays NaN) and evaluate the lobe in one pass, in the input's
 dtype (float32 or float64). For a
 scalar n the model's coefficients are computed once on the host, in
@@ -32,7 +33,7 @@ Nothing here imports numba until a kernel is first used: ``import cubicbrdf``
 stays fast, and :func:`cubicbrdf.lobe` only loads this backend for outputs
 of at least :data:`AUTO_MIN_SIZE` values (or when asked with
 ``backend="numba"``). Compiled code is cached on disk (numba ``cache=True``,
-in ``kernels/__pycache__`` or numba's user cache directory), so only the
+in the ``__pycache__`` beside each model's module, ``lobes/__pycache__``, or numba's user cache directory), so only the
 first process to use a kernel pays its compilation (~0.3-0.7 s per model,
 form, dtype and scalar/array n); later ones load it in milliseconds. A
 corrupt or unreadable cache (truncated ``.nbc`` / ``.nbi`` files) never fails

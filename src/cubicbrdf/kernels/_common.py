@@ -1,7 +1,8 @@
 """What every compiled kernel shares: jit options, clamp, coefficient access and the launchers.
 
 A kernel is a :class:`~cubicbrdf.kernels._loops.Loops` pair made by
-:mod:`cubicbrdf.kernels._loops` from a model's scalar piece:
+:mod:`cubicbrdf.kernels._loops` from a model's scalar piece (declared in its
+module, compiled by :mod:`cubicbrdf.kernels._build`):
 ``loop(x, out, *coefficients)`` over flat arrays, serial or threaded. Each
 coefficient is either a scalar (the fast path: a scalar n) or an array as
 long as ``x`` (an array n, broadcast on the host); :func:`at` reads either,
@@ -17,11 +18,12 @@ as an argument, ``kernel(x, out, serial, *coefficients)`` (or
 ``kernel(x, n, out, serial, *uniforms)``), as kernels written before the
 factory (outside models) do.
 
-numba's disk cache is keyed on the source file of each loop's piece: after
-editing this file, ``_loops.py``, ``_from_n.py`` or the constants it reads from
-:mod:`cubicbrdf.coefficients` (or ``cubic.py`` / ``tail.py``, whose pieces
-``combined.py`` inlines) delete ``kernels/__pycache__`` so that no stale machine code is
-reused. CI starts from a clean tree and so always compiles afresh.
+numba's disk cache is keyed on the source file of each loop's piece (the
+model's module, ``lobes/<model>.py``): after editing this file, ``_loops.py``,
+``_build.py``, ``_from_n.py`` or the constants it reads from
+:mod:`cubicbrdf.coefficients` (or ``lobes/cubic.py`` / ``lobes/tail.py``, whose
+pieces ``lobes/combined.py`` inlines) delete ``lobes/__pycache__`` so that no
+stale machine code is reused. CI starts from a clean tree and so always compiles afresh.
 """
 from __future__ import annotations
 

@@ -42,6 +42,10 @@ from numba.extending import overload
 
 from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
                             RATIONAL4_POLYNOMIALS)
+# declared without numba (the models' pieces call them), compiled here
+from ..lobes._pieces import cast, cubic, exp2poly, poly8, rational4, split, tail
+
+__all__ = ["cast", "cubic", "exp2poly", "narrow", "poly8", "rational4", "split", "tail"]
 
 _LN2 = math.log(2.0)
 _INV_LN2 = 1.0 / _LN2
@@ -66,11 +70,6 @@ _INV_LN2_32 = np.float32(_INV_LN2)
 def _sat(v, big):
     """v clipped to [-big, big] (the host's to_dtype); NaN cannot occur (n is validated)."""
     return min(max(v, -big), big)
-
-
-def cast(v, like):
-    """float64 ``v`` in the dtype of ``like``, saturating at its largest finite value."""
-    raise NotImplementedError("only callable from compiled code")
 
 
 @overload(cast, inline="always")
@@ -178,31 +177,6 @@ def _fitted64(n, polys):
 
 
 # ---------------------------------------------------------------- per model, dispatched on the dtype of n
-def cubic(n):
-    """``(inv_s, h1, h2)`` of the stable cubic at n (float32: in-shader form; float64: closed form)."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-def tail(n):
-    """``(alpha, beta)`` of the stable tail at n."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-def split(n):
-    """The split point q at n (float64: exp(-ln 2 / n), as the host; float32: 1 - s)."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-def rational4(n):
-    """``(inv_s, a, b, c)`` of rational4 at n."""
-    raise NotImplementedError("only callable from compiled code")
-
-
-def poly8(n):
-    """``(inv_s, a, b, c)`` of poly8 at n."""
-    raise NotImplementedError("only callable from compiled code")
-
-
 def _by_dtype(func, f32, f64):
     @overload(func, inline="always")
     def _impl(n):
@@ -257,11 +231,6 @@ def _exp2poly64(n):
     s, q, ns = _gap64(n)
     m = (n - 1.0) / _LN2
     return _exp2poly_r(n, s, m, _E2_LARGE_64, _E2_SMALL_64, EXP2POLY_SPLIT, 0.0, 1.0, 2.0, 3.0, _F64_MAX)
-
-
-def exp2poly(n):
-    """``(c0, c1, c2, c3)`` of exp2poly at n."""
-    raise NotImplementedError("only callable from compiled code")
 
 
 _by_dtype(exp2poly, _exp2poly32, _exp2poly64)

@@ -1,6 +1,7 @@
 r"""The loops of every compiled kernel, written once and generated per scalar piece.
 
-A kernel module declares only scalar ``@njit(inline="always")`` pieces:
+A model declares only scalar pieces (:class:`~cubicbrdf.lobes.model.Kernel`, compiled
+``@njit(inline="always")`` by :mod:`cubicbrdf.kernels._build`):
 
 - ``piece(x, c_1, ..., c_k)``: the lobe at one clamped cosine x, from its
   coefficients and uniforms;
@@ -29,7 +30,7 @@ The loops are generated as source text (numba compiles Python functions, and
 the coefficients of a piece are positional arguments: their count is the
 piece's). The text is compiled under the file name and first line of the
 piece, because numba keys its disk cache (``cache=True``) on the function's
-source file: editing a kernel module then invalidates the loops over its
+source file: editing a model module then invalidates the loops over its
 pieces, as it did when each module wrote its own loops, and each loop has its
 own cache entry, named after its piece. Loops are generated once per piece
 (:func:`functools.cache`).
@@ -37,9 +38,10 @@ own cache entry, named after its piece. Loops are generated once per piece
 Examples
 --------
 >>> import numpy as np
->>> from cubicbrdf.kernels import tail
->>> loops = uniform_loops(tail.stable_piece)  # x / (alpha + beta (1 - x)) at a clamped x
->>> loops is tail.stable_kernel
+>>> from cubicbrdf.kernels._build import jit_piece, loops_of
+>>> from cubicbrdf.lobes import tail
+>>> loops = uniform_loops(jit_piece(tail.stable_piece))  # x / (alpha + beta (1 - x)) at a clamped x
+>>> loops is loops_of(tail.KERNELS["stable"])
 True
 >>> out = np.empty(3)
 >>> loops.serial(np.array([-1.0, 0.5, 2.0]), out, 1.0, 2.0)

@@ -30,9 +30,8 @@ import os
 import pkgutil
 import re
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -52,6 +51,7 @@ from .._checks import (
 from . import _backends as _kernels  # the compiled backend, known by name: loaded on first use
 from ._forms import check_form
 from .model import (
+    Kernel,
     LobeModel,
     ShaderSpec,
     model_key,
@@ -75,6 +75,7 @@ from .tail import tail_lobe, tail_lobe_derivative
 
 __all__ = [
     "LOBE_METHODS",
+    "Kernel",
     "LobeModel",
     "ShaderSpec",
     "model_key",
@@ -155,8 +156,9 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
         A :class:`LobeModel`, or a Python file that declares ``MODEL`` (or
         ``MODELS``) as the package's own model modules do. The model's
         ``glsl`` is then a path to its GLSL file, and its ``kernel`` (if
-        any) the dotted name of an importable module with ``_value``: for a
-        kernel in the file itself, ``__name__`` (or the file's stem).
+        any) a :class:`~cubicbrdf.lobes.model.Kernel` of pieces in the file,
+        as in the package (or the dotted name of an importable module with
+        a hand-written ``_value``: for the file itself, ``__name__`` or its stem).
         The file is loaded as a private module of this package
         (``cubicbrdf.lobes._outside_<stem>_<hash>``), never under its
         stem, so a file named like another module (``tomllib.py``) shadows
@@ -186,7 +188,7 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
 
         MODEL = LobeModel("mypow", value, derivative, "x^n via exp2", "my note",
                           shaders={"": shader_spec("mypow", "MypowStruct", coefficients, Record)},
-                          glsl="/path/to/mypow.glsl", kernel=__name__, tags={"whole_lobe"})
+                          glsl="/path/to/mypow.glsl", kernel=Kernel(piece), tags={"whole_lobe"})
     """
     saved = snapshot()
     if isinstance(source, LobeModel):
@@ -249,8 +251,8 @@ def _output_size(x: np.ndarray, n: np.ndarray) -> int:
     return x.size if n.ndim == 0 else math.prod(np.broadcast_shapes(x.shape, n.shape))
 
 
-def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -> ModuleType | None:
-    """The kernel module to run ``model`` on, or None for numpy (errors for an impossible "numba")."""
+def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) -> Callable[..., Any] | None:
+    """The compiled value function to run ``model`` on, or None for numpy (errors for an impossible "numba")."""
     if backend == "numba":
         if model.kernel is None:
             raise ValueError(f"method {model.name!r} has no compiled kernel ({model.kernel_reason}); use backend='numpy'")
@@ -262,7 +264,7 @@ def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) ->
         if not _kernels.available():
             raise MissingExtraError("backend 'numba' needs the numba package, which is not installed: "
                                     "pip install 'cubicbrdf[numba]'")
-        return _kernels.load(model.kernel)
+        return _kernels.compiled(model)
     if (
         model.kernel is None
         or x.dtype not in _kernels.DTYPES
@@ -271,7 +273,7 @@ def _kernel_for(model: LobeModel, backend: str, x: np.ndarray, n: np.ndarray) ->
     ):
         return None
     try:
-        return _kernels.load(model.kernel)
+        return _kernels.compiled(model)
     except ImportError:  # numba present but broken: "auto" quietly stays on numpy
         return None
 
@@ -353,7 +355,7 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
         scalar = xa.ndim == 0 and na.ndim == 0
         kernel = _kernel_for(model, backend, xa, na)
         if kernel is not None:
-            return finish(kernel._value(xa, na, **resolved), scalar)
+            return finish(kernel(xa, na, **resolved), scalar)
         xa = as_cosine(xa)
     return finish(model.value(xa, na, **resolved), scalar)
 

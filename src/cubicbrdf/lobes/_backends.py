@@ -2,11 +2,13 @@
 
 The backends :func:`cubicbrdf.lobe` offers, the dtypes and the output size
 for which ``backend="auto"`` picks the compiled kernels, whether numba is
-installed, and :func:`load`, which imports a model's kernel module by the
-name the model declares (``LobeModel.kernel``). The kernels themselves
-(:mod:`cubicbrdf.kernels`) sit above the models: they take the models'
+installed, and :func:`compiled`, which builds a model's compiled value
+function from what it declares (``LobeModel.kernel``: a
+:class:`~cubicbrdf.lobes.model.Kernel`, or the name of a module written by
+hand, :func:`load`). The kernels themselves (:mod:`cubicbrdf.kernels`) sit
+above the models: they compile the models' pieces and take their
 coefficients and constants, and the dispatcher reaches them only through
-:func:`load`. :mod:`cubicbrdf.kernels` re-exports these names.
+:func:`compiled`. :mod:`cubicbrdf.kernels` re-exports these names.
 
 Examples
 --------
@@ -20,12 +22,16 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+from collections.abc import Callable
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-__all__ = ["AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "KERNELS_PACKAGE", "available", "load"]
+if TYPE_CHECKING:
+    from .model import LobeModel
+
+__all__ = ["AUTO_MIN_SIZE", "BACKENDS", "DTYPES", "KERNELS_PACKAGE", "available", "compiled", "load"]
 
 KERNELS_PACKAGE = "cubicbrdf.kernels"
 """The package of the compiled kernels; a model's ``kernel`` names a module in it, or a dotted module."""
@@ -75,9 +81,10 @@ def available() -> bool:
 
 
 def load(name: str) -> ModuleType:
-    """Import the kernel module ``cubicbrdf.kernels.<name>``, or ``name`` itself when it is dotted or not ours.
+    """Import a hand-written kernel module: ``cubicbrdf.kernels.<name>``, or ``name`` itself when it is dotted or not ours.
 
-    (A model registered from outside names its own module.) Imports numba
+    (A model that declares ``kernel=`` a module name; a model registered from
+    outside names its own module, with ``_value``.) Imports numba
     on first use. Raises ImportError when numba is missing or broken;
     :func:`available` then turns false, so ``backend="auto"`` falls back to numpy.
     """
@@ -87,3 +94,22 @@ def load(name: str) -> ModuleType:
     except ImportError:
         _numba_state["available"] = False
         raise
+
+
+def compiled(model: LobeModel) -> Callable[..., Any]:
+    """The compiled ``value(x, n, **resolved_options)`` of ``model``, built from its ``kernel`` declaration.
+
+    A :class:`~cubicbrdf.lobes.model.Kernel` (or a mapping or function giving
+    one) is compiled by :mod:`cubicbrdf.kernels` on first use; a module name
+    gives that module's ``_value`` (:func:`load`). Imports numba on first
+    use; raises ImportError when numba is missing or broken, and
+    :func:`available` then turns false.
+    """
+    if isinstance(model.kernel, str):
+        return load(model.kernel)._value
+    try:
+        build = importlib.import_module(f"{KERNELS_PACKAGE}._build")
+    except ImportError:
+        _numba_state["available"] = False
+        raise
+    return build.compiled(model)

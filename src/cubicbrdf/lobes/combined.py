@@ -25,11 +25,14 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
+from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients, split_point, tail_coefficients, tail_stable_coefficients
 from . import cubic, tail
 from ._forms import check_form
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cubic as cubic_from_n
+from ._pieces import split as split_from_n
+from ._pieces import tail as tail_from_n
 
 __all__ = ["combined_lobe", "combined_lobe_derivative"]
 
@@ -125,6 +128,51 @@ def _monomial_shader(n: Any, **_: Any) -> CombinedMonomial:
     return CombinedMonomial(split_point(n), a, b, c, *tail_coefficients(n))
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+# Both pieces are computed and one is selected, as in the numpy backend: with no data-dependent branch
+# LLVM vectorises the loop, at one speed whatever the distribution of x (a written ``if`` measured the
+# same to 10 % slower: LLVM if-converts it into the same select where it can).
+_cubic_stable = cubic.stable_piece
+_cubic_monomial = cubic.monomial_piece
+_tail_stable = tail.stable_piece
+_tail_monomial = tail.monomial_piece
+
+
+def _stable(x, q, inv_s, h1, h2, alpha, beta):
+    f = _cubic_stable(x, inv_s, h1, h2)
+    g = _tail_stable(x, alpha, beta)
+    return f if x >= q else g
+
+
+def _monomial(x, q, a, b, c, A, B):
+    f = _cubic_monomial(x, a, b, c)
+    g = _tail_monomial(x, A, B)
+    return f if x >= q else g
+
+
+def _stable_from_n(n, like):
+    """(q, inv_s, h1, h2, alpha, beta) of one element's n."""
+    ni = type(like)(n)
+    inv_s, h1, h2 = cubic_from_n(ni)
+    alpha, beta = tail_from_n(ni)
+    return split_from_n(ni), inv_s, h1, h2, alpha, beta
+
+
+def _monomial_coefficients(n, **_):
+    a, b, c, _ = cubic_coefficients(n)
+    return (split_point(n), a, b, c, *tail_coefficients(n))
+
+
+KERNELS = {
+    "stable": Kernel(_stable, lambda n, **_: (split_point(n), *cubic_stable_coefficients(n),
+                                              *tail_stable_coefficients(n)),
+                     from_n=_stable_from_n, float32_from_n=True),
+    # q saturates (it is <= 1); the pieces' coefficients are cast as written, as in numpy
+    "monomial": Kernel(_monomial, _monomial_coefficients, casts=(to_dtype, *(to_dtype_as_written,) * 5)),
+}
+
+
 MODEL = LobeModel(
     "combined", _value, _derivative, "combined gg (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
     shaders={
@@ -133,7 +181,7 @@ MODEL = LobeModel(
         "monomial": shader_spec("cubicbrdf_combined_monomial", "CubicbrdfCombinedMonomial", _monomial_shader,
                                 CombinedMonomial, "cubicbrdf_combined_monomial_from_n"),
     },
-    glsl="combined", requires=("cubic", "tail"), options={"form": "stable"}, kernel="combined",
+    glsl="combined", requires=("cubic", "tail"), options={"form": "stable"}, kernel=KERNELS,
     tags=frozenset({"demo", "error_plots", "float16", "float16_monomial", "paper", "whole_lobe"}),
     colours={"": "tab:blue", "monomial": "tab:cyan"},
     order=60,

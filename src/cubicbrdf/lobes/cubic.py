@@ -37,7 +37,8 @@ import numpy as np
 from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
 from ..coefficients import CubicStable, cubic_coefficients, cubic_stable_coefficients
 from ._forms import check_form
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cubic as cubic_from_n
 
 __all__ = ["cubic_lobe", "cubic_lobe_derivative"]
 
@@ -150,6 +151,33 @@ def _kinks(n: np.ndarray, **_: Any) -> np.ndarray:
     return np.where((roots > 0) & (roots < 1), roots, np.nan)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def stable_piece(x, inv_s, h1, h2):
+    """The stable cubic at a clamped x (also inlined by the combined kernel): a subtraction, three FMA pairs."""
+    one = type(x)(1)
+    t = (one - x) * inv_s
+    f = x * (one + t * (h1 + t * h2))
+    return x if x == type(x)(0) else f  # exactly 0 at x = 0, also where t*t overflows
+
+
+def monomial_piece(x, a, b, c):
+    """The paper's Horner form at a clamped x."""
+    return x * (c + x * (b + x * a))
+
+
+def stable_from_n(n, like):
+    """The stable coefficients of one element's n (float32: in-shader forms; float64: closed forms)."""
+    return cubic_from_n(type(like)(n))
+
+
+KERNELS = {
+    "stable": Kernel(stable_piece, lambda n, **_: cubic_stable_coefficients(n), from_n=stable_from_n,
+                     float32_from_n=True),
+    "monomial": Kernel(monomial_piece, lambda n, **_: cubic_coefficients(n)[:3], casts=(to_dtype_as_written,) * 3),
+}
+
+
 MODEL = LobeModel(
     "cubic", _value, _derivative, "cubic (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
     shaders={
@@ -158,7 +186,7 @@ MODEL = LobeModel(
         "monomial": shader_spec("cubicbrdf_cubic_monomial", "CubicbrdfCubicMonomial", _monomial_shader,
                                 CubicMonomialShader, "cubicbrdf_cubic_monomial_from_n"),
     },
-    glsl="cubic", options={"form": "stable"}, kernel="cubic",
+    glsl="cubic", options={"form": "stable"}, kernel=KERNELS,
     tags=frozenset({"demo", "epicentre", "float16", "paper", "whole_lobe"}), colours={"": "tab:orange"},
     order=40,
     kinks=_kinks,

@@ -17,7 +17,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import ClosedFormSampler, LobeModel, shader_spec
+from .model import ClosedFormSampler, Kernel, LobeModel, shader_spec
+from ._pieces import cast
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
@@ -105,10 +106,26 @@ def _half_vector_pdf(mu: np.ndarray, n: np.ndarray, **_: Any) -> np.ndarray:
         return (n + 2) / (2 * np.pi) * mu ** (n + 1)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _pow(x, n):
+    """x^n at a clamped x: a library pow per value (a runtime exponent cannot become multiplies)."""
+    return x**n
+
+
+def _from_n(n, like):
+    """n in x's dtype (saturating, as on the host)."""
+    return (cast(n, like),)
+
+
+# pow costs ~6 ns a value: threads pay off from ~2^15 values.
+KERNEL = Kernel(_pow, lambda n, **_: (n,), from_n=_from_n, parallel_min=1 << 15)
+
+
 MODEL = LobeModel(
     "exact", _value, _derivative, "exact x^n", "Phong 1975 / Blinn 1977",
     shaders={"": shader_spec("cubicbrdf_exact", "CubicbrdfExact", exact_coefficients, Exact, "cubicbrdf_exact_from_n")},
-    glsl="exact", kernel="exact", tags=frozenset({"demo", "float16", "reference"}),
+    glsl="exact", kernel=KERNEL, tags=frozenset({"demo", "float16", "reference"}),
     colours={"": "black"},
     order=0,
     closed_form_moment=_moment,

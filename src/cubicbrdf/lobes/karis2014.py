@@ -26,7 +26,8 @@ from .._checks import finish, keeps_masks, prepare, zero_outside
 from .lagarde2012 import _derivative as _sg_derivative
 from .lagarde2012 import _moment as _sg_moment
 from .lagarde2012 import _value as _sg_value
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cast
 
 __all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
 
@@ -105,11 +106,26 @@ def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
     return _sg_moment(_rate(n))
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _phong_approx(x, minus_rate):
+    return np.exp(minus_rate * (type(x)(1) - x))
+
+
+def _from_n(n, like):
+    """-(n + 0.775), cast as on the host."""
+    return (cast(-(n + PHONG_APPROX_OFFSET), like),)
+
+
+# -(n + 0.775) rounds once in float64, as on the host, so the product rounds like numpy's
+KERNEL = Kernel(_phong_approx, lambda n, **_: (-(n + PHONG_APPROX_OFFSET),), from_n=_from_n, parallel_min=1 << 18)
+
+
 MODEL = LobeModel(
     "phong_approx", _value, _derivative, "Unreal PhongApprox", "Karis 2014 (Unreal Engine 4 mobile)",
     shaders={"": shader_spec("cubicbrdf_phong_approx", "CubicbrdfPhongApprox", phong_approx_coefficients,
                              PhongApprox, "cubicbrdf_phong_approx_from_n")},
-    glsl="phong_approx", kernel="karis2014",
+    glsl="phong_approx", kernel=KERNEL,
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "chocolate"},
     exact_at_one=False,

@@ -20,7 +20,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cast
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
 
@@ -90,10 +91,25 @@ def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
     return a / n * (1 - 1 / n) + np.exp(-n) / n
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _sg(x, minus_n):
+    return np.exp(minus_n * (type(x)(1) - x))
+
+
+def _from_n(n, like):
+    """-n, cast as on the host."""
+    return (cast(-n, like),)
+
+
+# -n is exact, so (-n) * (1 - x) rounds like the numpy backend's -n * (1 - x); exp: ~3 ns a value.
+KERNEL = Kernel(_sg, lambda n, **_: (-n,), from_n=_from_n, parallel_min=1 << 18)
+
+
 MODEL = LobeModel(
     "sg", _value, _derivative, "spherical Gaussian", "Lagarde 2012",
     shaders={"": shader_spec("cubicbrdf_sg", "CubicbrdfSg", sg_coefficients, Sg, "cubicbrdf_sg_from_n")},
-    glsl="sg", kernel="lagarde2012", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    glsl="sg", kernel=KERNEL, tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:purple"},
     exact_at_one=False,
     order=30,

@@ -12,8 +12,9 @@ A model's module (``lobes/<model>.py``) declares everything about it once, as
 - ``glsl``: the GLSL file that defines them (a package file stem, or a path
   for a model registered from outside), ``requires``: files it calls;
 - ``from_n``: the in-shader coefficient function of each form in that file;
-- ``kernel``: the compiled kernel (a module of :mod:`cubicbrdf.kernels`, or
-  an importable module, or None with ``kernel_reason``);
+- ``kernel``: what the compiled kernel is made of, a :class:`Kernel` (its
+  scalar piece as a plain function, which :mod:`cubicbrdf.kernels` compiles
+  on first use), or None with ``kernel_reason``;
 - ``reference``, ``label``, ``colour``, and ``tags`` that say where it
   belongs (:data:`TAGS`);
 - what :mod:`cubicbrdf.physical` may rely on: ``kinks`` (where the lobe is
@@ -49,6 +50,7 @@ __all__ = [
     "RESERVED_NAMES",
     "TAGS",
     "ClosedFormSampler",
+    "Kernel",
     "LobeModel",
     "ShaderSpec",
     "check_model_name",
@@ -141,6 +143,83 @@ class ClosedFormSampler:
 
 
 @dataclass(frozen=True)
+class Kernel:
+    r"""What a model's compiled kernel is made of: its lobe at one value, and how the loop feeds it.
+
+    The functions are plain Python that numba can compile (numpy and
+    :mod:`math` calls on scalars, ``type(x)(1)`` for a constant in x's
+    dtype): a model module imports no numba, and :mod:`cubicbrdf.kernels`
+    compiles them (inlined into its loops, :mod:`cubicbrdf.kernels._loops`)
+    when the kernel is first used, caching the loops on disk under the
+    piece's own file. A piece may call another module's piece (combined
+    calls cubic's and tail's) and the in-loop helpers of
+    :mod:`cubicbrdf.lobes._pieces` (``cast``, the coefficients from n).
+
+    Attributes
+    ----------
+    piece : callable
+        ``piece(x, c_1, ..., c_k, u_1, ...)``: the lobe at one x, already
+        clamped to [0, 1] in its dtype, from the coefficients ``c_j`` and
+        the ``uniforms`` ``u_j``, in x's dtype; the same operations in the
+        same order as the numpy evaluator, so that both round alike.
+    coefficients : callable or None
+        ``coefficients(n, **resolved_options)`` -> the ``c_j``, float64 on
+        the host (scalars, or arrays shaped like n), cast to x's dtype by
+        ``casts``. None: the shader's coefficient record
+        (:meth:`LobeModel.coefficients`), field by field.
+    from_n : callable or None
+        ``from_n(n, like, e_1, ...)`` -> the tuple ``(c_1, ..., c_k)`` for
+        one element's float64 n, in the dtype of ``like`` (the clamped x):
+        an exponent per value (a gloss map) then costs no host pass. None:
+        an array n broadcasts the host's coefficients instead.
+    uniforms : callable or None
+        ``uniforms(**resolved_options)`` -> constants that do not depend on
+        n, cast to x's dtype and passed after the coefficients.
+    from_n_constants : callable or None
+        ``from_n_constants(**resolved_options)`` -> the float64 ``e_j`` of
+        ``from_n``.
+    casts : tuple of callable or None
+        The host-side cast of each coefficient (default: all
+        :func:`~cubicbrdf._checks.to_dtype`, saturating); the paper's
+        monomial forms cast theirs as written
+        (:func:`~cubicbrdf._checks.to_dtype_as_written`), as their numpy
+        evaluators do.
+    parallel_min : int or None
+        Shortest output run on numba's thread pool (None: the kernels'
+        default, for lobes of ~0.3 ns a value; libm lobes pay off sooner).
+    float32_from_n : bool
+        Whether ``from_n`` computes float32 coefficients with the in-shader
+        forms (polynomials in 1/n, ``glsl/from_n.glsl``), within 2e-6 of the
+        float64 lobe rather than bit for bit the host's (what the tests hold
+        it to).
+
+    Examples
+    --------
+    >>> from cubicbrdf.lobes import LOBE_METHODS
+    >>> spec = LOBE_METHODS["schlick"].kernel
+    >>> spec.piece.__name__, spec.piece(0.5, 2.0)  # plain Python too: Schlick's at x = 0.5, n - 1 = 2
+    ('_schlick', 0.25)
+    """
+
+    piece: Callable[..., Any]
+    coefficients: Callable[..., Any] | None = None
+    from_n: Callable[..., Any] | None = None
+    uniforms: Callable[..., Any] | None = None
+    from_n_constants: Callable[..., Any] | None = None
+    casts: tuple[Callable[..., Any], ...] | None = None
+    parallel_min: int | None = None
+    float32_from_n: bool = False
+
+    def __post_init__(self) -> None:
+        for what in ("piece", "coefficients", "from_n", "uniforms", "from_n_constants"):
+            value = getattr(self, what)
+            if value is not None and not callable(value):
+                raise TypeError(f"Kernel.{what} must be callable or None, got {type(value).__name__}")
+        if self.casts is not None:
+            object.__setattr__(self, "casts", tuple(self.casts))
+
+
+@dataclass(frozen=True)
 class LobeModel:
     r"""One lobe model: its evaluators, options, shader forms, kernel, references and tags.
 
@@ -161,10 +240,13 @@ class LobeModel:
         Option name -> function returning the checked value (raises otherwise).
     exact_at_one : bool
         Whether n = 1 gives exactly x.
-    kernel : str or None
-        Module with the compiled value kernel (``_value(x, n, **options)``, x
-        unclamped): a name in :mod:`cubicbrdf.kernels` or a dotted module
-        path; None with ``kernel_reason`` saying why there is none.
+    kernel : Kernel, mapping, callable, str or None
+        What the compiled kernel is made of: a :class:`Kernel`; for a model
+        with forms a mapping form -> :class:`Kernel` (as ``shaders``); or a
+        function of the resolved options returning one (power-k's choice by
+        k). A str names an importable module with its own
+        ``_value(x, n, **options)`` (x unclamped), for a kernel written by
+        hand. None, with ``kernel_reason`` saying why there is none.
     shaders : mapping
         Form -> :class:`ShaderSpec` (``""`` for a model without forms).
     glsl : str
@@ -215,7 +297,7 @@ class LobeModel:
     fixed: Mapping[str, Any] = field(default_factory=dict)
     option_checks: Mapping[str, Callable[[Any], Any]] = field(default_factory=dict)
     exact_at_one: bool = True
-    kernel: str | None = None
+    kernel: Kernel | Mapping[str, Kernel] | Callable[..., Kernel] | str | None = None
     kernel_reason: str | None = None
     requires: tuple[str, ...] = ()
     tags: frozenset[str] = frozenset()
@@ -234,6 +316,9 @@ class LobeModel:
             raise ValueError(f"model {self.name!r}: no kernel and no kernel_reason saying why")
         if not self.shaders:
             raise ValueError(f"model {self.name!r} declares no shader function")
+        if not (self.kernel is None or isinstance(self.kernel, (Kernel, Mapping, str)) or callable(self.kernel)):
+            raise TypeError(f"model {self.name!r}: kernel must be a Kernel, a mapping of forms to Kernels, a "
+                            f"function of the options, a module name or None, got {type(self.kernel).__name__}")
         for what in ("kinks", "closed_form_moment", "closed_form_normalization"):
             if getattr(self, what) is not None and not callable(getattr(self, what)):
                 raise TypeError(f"model {self.name!r}: {what} must be callable or None, got "
@@ -268,6 +353,15 @@ class LobeModel:
         """The :class:`ShaderSpec` of the form ``options`` select."""
         resolved = self.resolve_options(options)
         return self.shaders[resolved.get("form", "")]
+
+    def compiled_kernel(self, resolved: Mapping[str, Any]) -> Kernel | str | None:
+        """The :class:`Kernel` (or module name) of the variant that the resolved options select."""
+        kernel = self.kernel
+        if isinstance(kernel, Mapping):
+            return kernel[resolved.get("form", "")]
+        if callable(kernel) and not isinstance(kernel, Kernel):
+            return kernel(**resolved)
+        return kernel
 
     def coefficients(self, n: Any, **options: Any) -> Any:
         """The host-side coefficient record (the shader struct's fields) at exponent ``n``."""

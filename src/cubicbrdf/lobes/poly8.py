@@ -30,7 +30,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import poly8 as poly8_from_n
 from ..coefficients import Poly8, poly8_coefficients
 
 __all__ = ["poly8_lobe", "poly8_lobe_derivative", "poly8_support"]
@@ -159,11 +160,31 @@ def _kinks(n: np.ndarray, **_: Any) -> np.ndarray:
     return np.where(x0 > 0, 1 - x0, np.nan)[..., None]
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _poly8(x, inv_s, a, b, c):
+    """Three FMAs, a max, three squarings and one multiply; no division, no select: the loop vectorises."""
+    zero = type(x)(0)
+    t = (type(x)(1) - x) * inv_s
+    p = type(x)(1) + t * (a + t * (b + t * c))
+    p = zero if p <= zero else p  # max(0, P); x NaN -> t NaN -> P NaN stays NaN
+    p = p * p
+    p = p * p
+    return x * (p * p)
+
+
+def _from_n(n, like):
+    return poly8_from_n(type(like)(n))
+
+
+KERNEL = Kernel(_poly8, lambda n, **_: poly8_coefficients(n), from_n=_from_n, float32_from_n=True)
+
+
 MODEL = LobeModel(
     "poly8", _value, _derivative, "x max(0,P(t))^8, division-free", "cubicbrdf (scripts/fit_poly8.py)",
     shaders={"": shader_spec("cubicbrdf_poly8", "CubicbrdfPoly8", lambda n, **_: poly8_coefficients(n),
                              Poly8, "cubicbrdf_poly8_from_n", support="cubicbrdf_poly8_support")},
-    glsl="poly8", kernel="poly8",
+    glsl="poly8", kernel=KERNEL,
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "darkcyan"},
     order=75,

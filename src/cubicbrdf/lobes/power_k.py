@@ -35,12 +35,14 @@ cos^k-of-scaled-angle substitutes used in real-time shading.
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cast
 
 __all__ = ["DEFAULT_K", "MAX_K", "MODELS", "POW_MAX_K", "PowerK", "power_k_coefficients", "power_k_lobe", "power_k_lobe_derivative"]
 
@@ -176,12 +178,58 @@ def _kinks(n: np.ndarray, k: float = DEFAULT_K, **_: Any) -> np.ndarray:
     return np.where(c > 1, u, np.nan)[..., None]
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+# The angle is 2 arcsin sqrt((1 - x)/2) as in the numpy backend; the scale sqrt(n/k) comes from the host, k and
+# pi/2 are uniforms, all cast to x's dtype. Float32 results differ from numpy's by up to ~5e-7 (numpy's SIMD
+# arcsin/cos round differently from the C library's, and the scale and the power amplify it): the model's own
+# float32 conditioning, which is also what separates either from float64.
+def _power_k(x, scale, k, half_pi):
+    zero = type(x)(0)
+    y = scale * (type(x)(2) * np.arcsin(np.sqrt((type(x)(1) - x) * type(x)(0.5))))
+    c = np.cos(y)
+    c = zero if c < zero else c  # NaN stays NaN, as with np.maximum
+    return zero if y >= half_pi else c**k
+
+
+def _power_k_log(x, scale, k, half_pi):
+    """k > POW_MAX_K: exp(k log1p(-2 sin^2(y/2))), the numpy backend's operations in its order."""
+    zero = type(x)(0)
+    one = type(x)(1)
+    half = type(x)(0.5)
+    y = scale * (type(x)(2) * np.arcsin(np.sqrt((one - x) * half)))
+    h = np.sin(y * half)
+    u = type(x)(2) * h * h
+    u = one if u > one else u  # NaN stays NaN, as with np.minimum
+    return zero if y >= half_pi else np.exp(k * np.log1p(-u))
+
+
+def _from_n(n, like, k64):
+    """sqrt(n / k) in float64, then cast, as on the host."""
+    return (cast(math.sqrt(n / k64), like),)
+
+
+def _power_k_kernel(piece):
+    # libm calls (~25 ns a value): threads pay off from 2^14 values
+    return Kernel(piece, lambda n, k, **_: (power_k_coefficients(n, k).scale,), from_n=_from_n,
+                  uniforms=lambda k, **_: (k, np.pi / 2), from_n_constants=lambda k, **_: (k,), parallel_min=1 << 14)
+
+
+_KERNEL = _power_k_kernel(_power_k)
+_LOG_KERNEL = _power_k_kernel(_power_k_log)
+
+
+def _kernel(k: float = DEFAULT_K, **_: Any) -> Kernel:
+    """The compiled kernel for k: cos(y)^k up to POW_MAX_K, the exp-log1p form above."""
+    return _KERNEL if k <= POW_MAX_K else _LOG_KERNEL
+
+
 def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str, order: float) -> LobeModel:
     return LobeModel(
         name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
         shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
         glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
-        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour}, order=order, kinks=_kinks,
+        exact_at_one=False, kernel=_kernel, tags=tags, colours={"": colour}, order=order, kinks=_kinks,
     )
 
 

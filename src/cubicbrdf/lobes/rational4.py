@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import rational4 as rational4_from_n
 from ..coefficients import Rational4, rational4_coefficients
 
 __all__ = ["rational4_lobe", "rational4_lobe_derivative"]
@@ -106,11 +107,28 @@ def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _rational4(x, inv_s, a, b, c):
+    """Three FMAs, two squarings and one division, no select: the loop vectorises like the tail's."""
+    t = (type(x)(1) - x) * inv_s
+    p = type(x)(1) + t * (a + t * (b + t * c))
+    p = p * p
+    return x / (p * p)
+
+
+def _from_n(n, like):
+    return rational4_from_n(type(like)(n))
+
+
+KERNEL = Kernel(_rational4, lambda n, **_: rational4_coefficients(n), from_n=_from_n, float32_from_n=True)
+
+
 MODEL = LobeModel(
     "rational4", _value, _derivative, "rational4 x/P(t)^4", "cubicbrdf, docs/beyond.md",
     shaders={"": shader_spec("cubicbrdf_rational4", "CubicbrdfRational4", lambda n, **_: rational4_coefficients(n),
                              Rational4, "cubicbrdf_rational4_from_n")},
-    glsl="rational4", kernel="rational4",
+    glsl="rational4", kernel=KERNEL,
     tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:gray"},
     order=70,

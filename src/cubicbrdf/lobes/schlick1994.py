@@ -19,7 +19,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import cast
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
 
@@ -88,10 +89,25 @@ def schlick_coefficients(n: Any, **_: Any) -> Schlick:
     return Schlick(np.asarray(n, dtype=np.float64) - 1.0)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _schlick(x, nm1):
+    one = type(x)(1)
+    return x / (one + nm1 * (one - x))
+
+
+def _from_n(n, like):
+    """n - 1 in float64, then cast, as on the host."""
+    return (cast(n - 1.0, like),)
+
+
+KERNEL = Kernel(_schlick, lambda n, **_: (n - 1,), from_n=_from_n)
+
+
 MODEL = LobeModel(
     "schlick", _value, _derivative, "Schlick 1994", "Schlick, Graphics Gems IV, 1994",
     shaders={"": shader_spec("cubicbrdf_schlick", "CubicbrdfSchlick", schlick_coefficients, Schlick, "cubicbrdf_schlick_from_n")},
-    glsl="schlick", kernel="schlick1994", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    glsl="schlick", kernel=KERNEL, tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:red"},
     order=10,
 )

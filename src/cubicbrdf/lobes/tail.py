@@ -29,7 +29,8 @@ import numpy as np
 from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
 from ..coefficients import TailMonomial, TailStable, tail_coefficients, tail_stable_coefficients
 from ._forms import check_form
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, shader_spec
+from ._pieces import tail as tail_from_n
 
 __all__ = ["tail_lobe", "tail_lobe_derivative"]
 
@@ -95,6 +96,30 @@ def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
     return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def stable_piece(x, alpha, beta):
+    """The stable tail at a clamped x (also inlined by the combined kernel): one division, vectorised."""
+    return x / (alpha + beta * (type(x)(1) - x))
+
+
+def monomial_piece(x, A, B):
+    """The paper's tail as written, at a clamped x."""
+    return x / (A - B * x)
+
+
+def stable_from_n(n, like):
+    """The stable coefficients of one element's n (float32: in-shader forms; float64: closed forms)."""
+    return tail_from_n(type(like)(n))
+
+
+KERNELS = {
+    "stable": Kernel(stable_piece, lambda n, **_: tail_stable_coefficients(n), from_n=stable_from_n,
+                     float32_from_n=True),
+    "monomial": Kernel(monomial_piece, lambda n, **_: tail_coefficients(n), casts=(to_dtype_as_written,) * 2),
+}
+
+
 MODEL = LobeModel(
     "tail", _value, _derivative, "rational tail (paper)", "Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43",
     shaders={
@@ -103,7 +128,7 @@ MODEL = LobeModel(
         "monomial": shader_spec("cubicbrdf_tail_monomial", "CubicbrdfTailMonomial", lambda n, **_: tail_coefficients(n),
                                 TailMonomial, "cubicbrdf_tail_monomial_from_n"),
     },
-    glsl="tail", options={"form": "stable"}, kernel="tail",
+    glsl="tail", options={"form": "stable"}, kernel=KERNELS,
     tags=frozenset({"demo", "float16", "paper", "tail"}), colours={"": "tab:green"},
     order=50,
 )
