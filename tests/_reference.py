@@ -9,6 +9,13 @@ import numpy as np
 
 mpmath.mp.dps = 50
 
+MP_FORMULAS: dict = {}
+"""A model's formula at 50 digits, by name: ``f(x, n, k)`` on mpmath numbers (a new model adds its entry here,
+docs/adding-a-model.md); the models below it are written out in :func:`mp_reference`."""
+
+NP_FORMULAS: dict = {}
+"""A model's formula in float64, by name: ``f(x, n)`` on arrays (vectorised), for :func:`np_reference`."""
+
 
 def mp_split(n):
     """q and s = 1 - q at 50 digits, independently of the code under test."""
@@ -36,6 +43,8 @@ def mp_paper_tail(n):
 def mp_reference(method, x, n, k=4):
     """Each lobe model at 50 digits, written from its published formula."""
     x, n = mpmath.mpf(x), mpmath.mpf(n)
+    if method in MP_FORMULAS:
+        return MP_FORMULAS[method](x, n, mpmath.mpf(k))
     if method == "exact":
         return x**n
     if method == "schlick":
@@ -106,6 +115,8 @@ def np_reference(model, x, n):
     """Each model's published formula, vectorised in float64 (for brute-force checks over many points);
     by name on purpose: a registered model without a formula here fails loudly, below."""
     x = np.asarray(x, dtype=np.float64)
+    if model in NP_FORMULAS:
+        return NP_FORMULAS[model](x, n)
     q = 0.5 ** (1.0 / n)
     if model == "exact":
         return x**n
@@ -149,4 +160,4 @@ def np_reference(model, x, n):
         return cubic
     if model == "combined":
         return np.where(x >= q, cubic, tail)
-    raise KeyError(f"no independent reference for model {model!r}: write its formula in tests/_reference.py np_reference()")
+    raise KeyError(f"no independent reference for model {model!r}: add its formula to NP_FORMULAS in tests/_reference.py")

@@ -236,18 +236,29 @@ def _grid():
     return np.unique(np.concatenate([x, (1 - np.geomspace(1e-7, 1e-2, 300)).astype(np.float32)]))
 
 
+def _takes_a_logarithm(method: str) -> bool:
+    """Whether the model's shader function computes x^n through a logarithm of x (``pow``, ``log2``)."""
+    from cubicbrdf import LOBE_METHODS
+
+    model = LOBE_METHODS.get(method)
+    if model is None:
+        return False
+    body = re.search(rf"^float {model.shader().function}\(.*?^\}}", glsl_source(model.glsl), re.M | re.S)
+    return bool(body) and re.search(r"\b(?:pow|log2)\(", body.group(0)) is not None
+
+
 def _tolerance(method: str, form: str | None, n: float, x: np.ndarray, ref: np.ndarray):
-    if method == "exact":
+    if method.startswith("power_k"):
+        # GLSL leaves atan/cos precision to the implementation; the angle's error
+        # is multiplied by sqrt(n/k). Measured on llvmpipe: <= 1.6e-5.
+        return 5e-5
+    if _takes_a_logarithm(method):  # exact's pow, and any model written as exp2(n log2 x)
         # GLSL: pow(x, y) = exp2(y log2 x), exp2 within (3 + 2|y log2 x|) ulp and
         # log2 within 2^-21 absolute on [0.5, 2], 3 ulp elsewhere.
         with np.errstate(divide="ignore"):
             arg = np.abs(n * np.log2(x.astype(np.float64)))
         arg = np.where(np.isfinite(arg), arg, 0)
         return ref * (np.log(2) * n * 2.0**-21 + (3 + 2 * arg) * 2.0**-23) + 1e-7
-    if method.startswith("power_k"):
-        # GLSL leaves atan/cos precision to the implementation; the angle's error
-        # is multiplied by sqrt(n/k). Measured on llvmpipe: <= 1.6e-5.
-        return 5e-5
     return 1e-5
 
 
