@@ -25,11 +25,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
+from .._checks import to_dtype, to_dtype_as_written
 from ..coefficients import cubic_coefficients, cubic_stable_coefficients, split_point, tail_coefficients, tail_stable_coefficients
 from . import cubic, tail
-from ._forms import check_form
-from .model import Kernel, LobeModel, shader_spec
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cubic as cubic_from_n
 from ._pieces import split as split_from_n
 from ._pieces import tail as tail_from_n
@@ -50,52 +49,6 @@ def _value(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
 def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarray:
     out = np.where(_epicentre(x, n), cubic._derivative(x, n, form), tail._derivative(x, n, form))
     return out.astype(x.dtype, copy=False)
-
-
-@keeps_masks
-def combined_lobe(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""The paper's combined lobe: cubic where :math:`x \ge q`, rational tail below.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-    form : {"stable", "monomial"}
-        Evaluation form of both pieces.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``; within [0, 1].
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> x = np.array([0.0, 0.9, 0.99, 1.0])
-    >>> np.round(combined_lobe(x, 25), 4)
-    array([0.    , 0.1657, 0.7821, 1.    ])
-    >>> np.round(x**25, 4)
-    array([0.    , 0.0718, 0.7778, 1.    ])
-    """
-    form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n, form), scalar)
-
-
-@keeps_masks
-def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""Derivative of :func:`combined_lobe` (continuous: the pieces' slopes agree at q).
-
-    Examples
-    --------
-    >>> round(float(combined_lobe_derivative(1.0, 25)), 3)
-    23.857
-    """
-    form = check_form(form)
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
 
 
 class CombinedStable(NamedTuple):
@@ -186,3 +139,43 @@ MODEL = LobeModel(
     colours={"": "tab:blue", "monomial": "tab:cyan"},
     order=60,
 )
+
+
+@public_function(MODEL)
+def combined_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's combined lobe: cubic where :math:`x \ge q`, rational tail below.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form of both pieces.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``; within [0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.array([0.0, 0.9, 0.99, 1.0])
+    >>> np.round(combined_lobe(x, 25), 4)
+    array([0.    , 0.1657, 0.7821, 1.    ])
+    >>> np.round(x**25, 4)
+    array([0.    , 0.0718, 0.7778, 1.    ])
+    """
+
+
+@public_function(MODEL, derivative=True)
+def combined_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative of :func:`combined_lobe` (continuous: the pieces' slopes agree at q).
+
+    Examples
+    --------
+    >>> round(float(combined_lobe_derivative(1.0, 25)), 3)
+    23.857
+    """

@@ -34,10 +34,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
+from .._checks import to_dtype, to_dtype_as_written
 from ..coefficients import CubicStable, cubic_coefficients, cubic_stable_coefficients
-from ._forms import check_form
-from .model import Kernel, LobeModel, shader_spec
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cubic as cubic_from_n
 
 __all__ = ["cubic_lobe", "cubic_lobe_derivative"]
@@ -72,52 +71,6 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
     # f = x h(t), h = 1 + t (H1 + t H2), dt/dx = -1/s.
     with np.errstate(over="ignore", invalid="ignore"):
         return (1 + t * (h1 + t * h2)) - x * inv_s * (h1 + 2 * t * h2)
-
-
-@keeps_masks
-def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""The paper's cubic :math:`f(x) = a x^3 + b x^2 + c x + d`, meant for :math:`x \ge q`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-    form : {"stable", "monomial"}
-        Evaluation form (same polynomial): see the module docstring.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    Examples
-    --------
-    >>> from cubicbrdf.coefficients import split_point
-    >>> q = split_point(25)
-    >>> float(cubic_lobe(1.0, 25)), round(float(cubic_lobe(q, 25)), 12)
-    (1.0, 0.5)
-    """
-    form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n, form), scalar)
-
-
-@keeps_masks
-def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""Derivative :math:`f'(x) = 3 a x^2 + 2 b x + c` of :func:`cubic_lobe`.
-
-    Examples
-    --------
-    >>> from cubicbrdf.coefficients import split_point
-    >>> q = split_point(25)
-    >>> bool(abs(cubic_lobe_derivative(q, 25) - 25 * q**24) < 1e-12)
-    True
-    """
-    form = check_form(form)
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
 
 
 class CubicMonomialShader(NamedTuple):
@@ -191,3 +144,43 @@ MODEL = LobeModel(
     order=40,
     kinks=_kinks,
 )
+
+
+@public_function(MODEL)
+def cubic_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's cubic :math:`f(x) = a x^3 + b x^2 + c x + d`, meant for :math:`x \ge q`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form (same polynomial): see the module docstring.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> q = split_point(25)
+    >>> float(cubic_lobe(1.0, 25)), round(float(cubic_lobe(q, 25)), 12)
+    (1.0, 0.5)
+    """
+
+
+@public_function(MODEL, derivative=True)
+def cubic_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative :math:`f'(x) = 3 a x^2 + 2 b x + c` of :func:`cubic_lobe`.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> q = split_point(25)
+    >>> bool(abs(cubic_lobe_derivative(q, 25) - 25 * q**24) < 1e-12)
+    True
+    """

@@ -16,8 +16,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import ClosedFormSampler, Kernel, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import ClosedFormSampler, Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cast
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
@@ -31,44 +31,6 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     nd = to_dtype(n, x.dtype)
     # n x^(n-1), written so that n = 1 gives exactly 1 also at x = 0.
     return nd * np.power(x, nd - 1)
-
-
-@keeps_masks
-def exact_lobe(x: Any, n: Any) -> Any:
-    r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine (N.H for Blinn-Phong, R.V for Phong), clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1; broadcasts against ``x``.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    Examples
-    --------
-    >>> float(exact_lobe(0.5, 2))
-    0.25
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def exact_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
-
-    Examples
-    --------
-    >>> float(exact_lobe_derivative(0.5, 2))
-    1.0
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class Exact(NamedTuple):
@@ -132,3 +94,37 @@ MODEL = LobeModel(
     closed_form_normalization=_normalization,
     closed_form_sampler=ClosedFormSampler(_inverse_cdf, _half_vector_pdf),
 )
+
+
+@public_function(MODEL)
+def exact_lobe(x: Any, n: Any) -> Any:
+    r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine (N.H for Blinn-Phong, R.V for Phong), clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1; broadcasts against ``x``.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> float(exact_lobe(0.5, 2))
+    0.25
+    """
+
+
+@public_function(MODEL, derivative=True)
+def exact_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
+
+    Examples
+    --------
+    >>> float(exact_lobe_derivative(0.5, 2))
+    1.0
+    """

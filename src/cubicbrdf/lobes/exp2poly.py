@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import exp2poly as exp2poly_from_n
 from ..coefficients import Exp2poly, exp2poly_coefficients
 
@@ -66,7 +66,35 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return np.where(e == 0, 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
 
 
-@keeps_masks
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _exp2poly(x, c0, c1, c2, c3):
+    """Three FMAs for R, (x - 1) R, one exp2 and one multiply; no branch."""
+    r = c0 + x * (c1 + x * (c2 + x * c3))
+    return x * np.exp2((x - type(x)(1)) * r)  # x - 1 exact for x >= 1/2: one rounding, as the FMA x r - r
+
+
+def _from_n(n, like):
+    return exp2poly_from_n(type(like)(n))
+
+
+# exp2: ~3 ns a value
+KERNEL = Kernel(_exp2poly, lambda n, **_: exp2poly_coefficients(n), from_n=_from_n, parallel_min=1 << 18,
+                float32_from_n=True)
+
+
+MODEL = LobeModel(
+    "exp2poly", _value, _derivative, "x exp2(-t P(t)), one exp2", "cubicbrdf, docs/beyond.md",
+    shaders={"": shader_spec("cubicbrdf_exp2poly", "CubicbrdfExp2poly", lambda n, **_: exp2poly_coefficients(n),
+                             Exp2poly, "cubicbrdf_exp2poly_from_n")},
+    glsl="exp2poly", kernel=KERNEL,
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
+    colours={"": "mediumvioletred"},
+    order=77,
+)
+
+
+@public_function(MODEL)
 def exp2poly_lobe(x: Any, n: Any) -> Any:
     r"""The ``exp2poly`` lobe :math:`x\,2^{-t P(t)}`, :math:`t = (1 - x)/s`, one exp2 a value.
 
@@ -97,11 +125,9 @@ def exp2poly_lobe(x: Any, n: Any) -> Any:
     >>> np.round(x**25, 4)
     array([0.    , 0.0718, 0.7778, 1.    ])
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
 
 
-@keeps_masks
+@public_function(MODEL, derivative=True)
 def exp2poly_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = 2^y (1 + x \ln 2\, dy/dx)` of :func:`exp2poly_lobe`.
 
@@ -110,33 +136,3 @@ def exp2poly_lobe_derivative(x: Any, n: Any) -> Any:
     >>> round(float(exp2poly_lobe_derivative(1.0, 25)), 2)
     25.0
     """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
-
-
-# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
-
-def _exp2poly(x, c0, c1, c2, c3):
-    """Three FMAs for R, (x - 1) R, one exp2 and one multiply; no branch."""
-    r = c0 + x * (c1 + x * (c2 + x * c3))
-    return x * np.exp2((x - type(x)(1)) * r)  # x - 1 exact for x >= 1/2: one rounding, as the FMA x r - r
-
-
-def _from_n(n, like):
-    return exp2poly_from_n(type(like)(n))
-
-
-# exp2: ~3 ns a value
-KERNEL = Kernel(_exp2poly, lambda n, **_: exp2poly_coefficients(n), from_n=_from_n, parallel_min=1 << 18,
-                float32_from_n=True)
-
-
-MODEL = LobeModel(
-    "exp2poly", _value, _derivative, "x exp2(-t P(t)), one exp2", "cubicbrdf, docs/beyond.md",
-    shaders={"": shader_spec("cubicbrdf_exp2poly", "CubicbrdfExp2poly", lambda n, **_: exp2poly_coefficients(n),
-                             Exp2poly, "cubicbrdf_exp2poly_from_n")},
-    glsl="exp2poly", kernel=KERNEL,
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "recommended", "tail", "whole_lobe"}),
-    colours={"": "mediumvioletred"},
-    order=77,
-)

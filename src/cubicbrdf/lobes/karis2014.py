@@ -22,11 +22,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, zero_outside
 from .lagarde2012 import _derivative as _sg_derivative
 from .lagarde2012 import _moment as _sg_moment
 from .lagarde2012 import _value as _sg_value
-from .model import Kernel, LobeModel, shader_spec
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cast
 
 __all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
@@ -46,46 +45,6 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return _sg_derivative(x, _rate(n))
-
-
-@keeps_masks
-def phong_approx_lobe(x: Any, n: Any) -> Any:
-    r"""Unreal's mobile lobe :math:`f(x) = \exp((n + 0.775)(x - 1))` (Karis 2014).
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    Examples
-    --------
-    >>> round(float(phong_approx_lobe(0.9, 10)), 6)
-    0.340446
-    >>> round(float(phong_approx_lobe(1.0, 25)), 6)
-    1.0
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def phong_approx_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = (n + 0.775) \exp((n + 0.775)(x - 1))` of :func:`phong_approx_lobe`.
-
-    Examples
-    --------
-    >>> round(float(phong_approx_lobe_derivative(1.0, 10)), 6)
-    10.775
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class PhongApprox(NamedTuple):
@@ -132,3 +91,39 @@ MODEL = LobeModel(
     closed_form_moment=_moment,
     order=31,
 )
+
+
+@public_function(MODEL)
+def phong_approx_lobe(x: Any, n: Any) -> Any:
+    r"""Unreal's mobile lobe :math:`f(x) = \exp((n + 0.775)(x - 1))` (Karis 2014).
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> round(float(phong_approx_lobe(0.9, 10)), 6)
+    0.340446
+    >>> round(float(phong_approx_lobe(1.0, 25)), 6)
+    1.0
+    """
+
+
+@public_function(MODEL, derivative=True)
+def phong_approx_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = (n + 0.775) \exp((n + 0.775)(x - 1))` of :func:`phong_approx_lobe`.
+
+    Examples
+    --------
+    >>> round(float(phong_approx_lobe_derivative(1.0, 10)), 6)
+    10.775
+    """

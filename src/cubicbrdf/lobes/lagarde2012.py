@@ -19,8 +19,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cast
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
@@ -32,39 +32,6 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return to_dtype(n, x.dtype) * _value(x, n)
-
-
-@keeps_masks
-def sg_lobe(x: Any, n: Any) -> Any:
-    r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-
-    Examples
-    --------
-    >>> round(float(sg_lobe(0.9, 10)), 6)
-    0.367879
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def sg_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
-
-    Examples
-    --------
-    >>> float(sg_lobe_derivative(1.0, 10))
-    10.0
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class Sg(NamedTuple):
@@ -115,3 +82,32 @@ MODEL = LobeModel(
     order=30,
     closed_form_moment=_moment,
 )
+
+
+@public_function(MODEL)
+def sg_lobe(x: Any, n: Any) -> Any:
+    r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Examples
+    --------
+    >>> round(float(sg_lobe(0.9, 10)), 6)
+    0.367879
+    """
+
+
+@public_function(MODEL, derivative=True)
+def sg_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
+
+    Examples
+    --------
+    >>> float(sg_lobe_derivative(1.0, 10))
+    10.0
+    """

@@ -34,6 +34,8 @@ everywhere; :func:`parse_model_name` is the one parser.
 
 from __future__ import annotations
 
+import functools
+import inspect
 import re
 import warnings
 from collections.abc import Callable, Mapping
@@ -42,7 +44,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from .._checks import check_choice, check_options
+from .._checks import check_choice, check_options, finish, keeps_masks, prepare, zero_outside
 from ._forms import check_form
 
 __all__ = [
@@ -57,6 +59,7 @@ __all__ = [
     "model_key",
     "models_tagged",
     "parse_model_name",
+    "public_function",
     "register",
     "registry",
     "restore",
@@ -373,6 +376,45 @@ def shader_spec(function: str, struct: str, coefficients: Callable[..., Any], re
                 from_n: str | None = None, support: str | None = None) -> ShaderSpec:
     """A :class:`ShaderSpec` whose fields are those of the NamedTuple ``record``."""
     return ShaderSpec(function, struct, coefficients, tuple(record._fields), from_n, support)
+
+
+def public_function(model: LobeModel, *, derivative: bool = False) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Decorator: ``model``'s public numpy function (``<name>_lobe``, or its derivative) from a stub.
+
+    The stub declares the function's signature, ``(x, n, <options>)``, and its
+    docstring (the formula, parameters, examples); its body is never run. The
+    function checks its options as :func:`cubicbrdf.lobe` does
+    (:meth:`LobeModel.resolve_options`), then x and n
+    (:func:`~cubicbrdf._checks.prepare`), and evaluates ``model.value`` (or
+    ``model.derivative``, 0 outside [0, 1]) on the numpy backend; a masked x
+    or n gives a masked result.
+
+    Examples
+    --------
+    >>> from cubicbrdf.lobes import LOBE_METHODS
+    >>> @public_function(LOBE_METHODS["exact"])
+    ... def my_exact_lobe(x, n):
+    ...     "x^n."
+    >>> float(my_exact_lobe(0.5, 2)), my_exact_lobe.__doc__
+    (0.25, 'x^n.')
+    """
+
+    def make(stub: Callable[..., Any]) -> Callable[..., Any]:
+        signature = inspect.signature(stub)
+        options = list(signature.parameters)[2:]
+
+        @functools.wraps(stub)
+        def public(x: Any, n: Any, *args: Any, **kwargs: Any) -> Any:
+            given = signature.bind(x, n, *args, **kwargs).arguments  # the stub's TypeErrors for bad calls
+            resolved = model.resolve_options({name: given[name] for name in options if name in given})
+            xa, na, scalar = prepare(x, n)
+            if derivative:
+                return finish(zero_outside(x, model.derivative(xa, na, **resolved)), scalar)
+            return finish(model.value(xa, na, **resolved), scalar)
+
+        return keeps_masks(public)
+
+    return make
 
 
 # -- the registry --------------------------------------------------------------------------------------

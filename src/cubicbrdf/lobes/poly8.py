@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import as_exponent, to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import poly8 as poly8_from_n
 from ..coefficients import Poly8, poly8_coefficients
 
@@ -62,54 +62,6 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
         # f = x P^8, dt/dx = -1/s: f' = P^8 - 8 x P^7 P' / s
         out = p7 * p - 8 * x * p7 * dp_dt * inv_s
     return np.where(p == 0, 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
-
-
-@keeps_masks
-def poly8_lobe(x: Any, n: Any) -> Any:
-    r"""The ``poly8`` lobe :math:`x \max(0, 1 + a t + b t^2 + c t^3)^8`, :math:`t = (1 - x)/s`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    References
-    ----------
-    cubicbrdf, scripts/fit_poly8.py; like rational4 it
-    replaces the two pieces of Romanyuk et al. (2023),
-    doi:10.31649/1681-7893-2023-46-2-37-43.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> x = np.array([0.0, 0.9, 0.99, 1.0])
-    >>> np.round(poly8_lobe(x, 25), 4)
-    array([0.    , 0.0718, 0.7777, 1.    ])
-    >>> np.round(x**25, 4)
-    array([0.    , 0.0718, 0.7778, 1.    ])
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def poly8_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = P^8 - 8 x P^7 P'(t) / s` of :func:`poly8_lobe` (0 past the support).
-
-    Examples
-    --------
-    >>> round(float(poly8_lobe_derivative(1.0, 25)), 3)
-    25.017
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 def poly8_support(n: Any) -> Any:
@@ -190,3 +142,47 @@ MODEL = LobeModel(
     order=75,
     kinks=_kinks,
 )
+
+
+@public_function(MODEL)
+def poly8_lobe(x: Any, n: Any) -> Any:
+    r"""The ``poly8`` lobe :math:`x \max(0, 1 + a t + b t^2 + c t^3)^8`, :math:`t = (1 - x)/s`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    References
+    ----------
+    cubicbrdf, scripts/fit_poly8.py; like rational4 it
+    replaces the two pieces of Romanyuk et al. (2023),
+    doi:10.31649/1681-7893-2023-46-2-37-43.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.array([0.0, 0.9, 0.99, 1.0])
+    >>> np.round(poly8_lobe(x, 25), 4)
+    array([0.    , 0.0718, 0.7777, 1.    ])
+    >>> np.round(x**25, 4)
+    array([0.    , 0.0718, 0.7778, 1.    ])
+    """
+
+
+@public_function(MODEL, derivative=True)
+def poly8_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = P^8 - 8 x P^7 P'(t) / s` of :func:`poly8_lobe` (0 past the support).
+
+    Examples
+    --------
+    >>> round(float(poly8_lobe_derivative(1.0, 25)), 3)
+    25.017
+    """

@@ -40,8 +40,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import as_exponent, to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cast
 
 __all__ = ["DEFAULT_K", "MAX_K", "MODELS", "POW_MAX_K", "PowerK", "power_k_coefficients", "power_k_lobe", "power_k_lobe_derivative"]
@@ -126,47 +126,6 @@ def _check_k(k: Any) -> float:
     return float(k)
 
 
-@keeps_masks
-def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
-    r"""Power-k lobe :math:`\cos^k(\sqrt{n/k} \arccos x)`, zero past :math:`\pi/2`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-    k : float, default 4
-        Power of the cosine, a single finite real in [1, :data:`MAX_K`] (1e12);
-        outside it ValueError naming ``k``, an array TypeError. Large k are
-        evaluated robustly (see the module docstring).
-
-    Examples
-    --------
-    >>> float(power_k_lobe(1.0, 25))
-    1.0
-    >>> round(float(power_k_lobe(0.99, 25, k=2)), 4)
-    0.7698
-    """
-    k = _check_k(k)
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n, k), scalar)
-
-
-@keeps_masks
-def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
-    r"""Derivative :math:`k c \cos^{k-1}(c\delta) \sin(c\delta) / \sin\delta`, :math:`c = \sqrt{n/k}`.
-
-    Examples
-    --------
-    >>> float(power_k_lobe_derivative(1.0, 25))
-    25.0
-    """
-    k = _check_k(k)
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n, k)), scalar)
-
-
 def _kinks(n: np.ndarray, k: float = DEFAULT_K, **_: Any) -> np.ndarray:
     r"""Where the lobe ends: :math:`\cos^k(c\theta)` reaches 0 at :math:`c\theta = \pi/2`, and is 0 beyond.
 
@@ -240,3 +199,38 @@ MODELS = (
       for i, (k, colour) in enumerate(((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive")), start=1)),
 )
 """power_k (option ``k``) and its presets power_k2, power_k4, power_k8."""
+
+
+@public_function(MODELS[0])
+def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
+    r"""Power-k lobe :math:`\cos^k(\sqrt{n/k} \arccos x)`, zero past :math:`\pi/2`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    k : float, default 4
+        Power of the cosine, a single finite real in [1, :data:`MAX_K`] (1e12);
+        outside it ValueError naming ``k``, an array TypeError. Large k are
+        evaluated robustly (see the module docstring).
+
+    Examples
+    --------
+    >>> float(power_k_lobe(1.0, 25))
+    1.0
+    >>> round(float(power_k_lobe(0.99, 25, k=2)), 4)
+    0.7698
+    """
+
+
+@public_function(MODELS[0], derivative=True)
+def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
+    r"""Derivative :math:`k c \cos^{k-1}(c\delta) \sin(c\delta) / \sin\delta`, :math:`c = \sqrt{n/k}`.
+
+    Examples
+    --------
+    >>> float(power_k_lobe_derivative(1.0, 25))
+    25.0
+    """

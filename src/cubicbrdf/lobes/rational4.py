@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import rational4 as rational4_from_n
 from ..coefficients import Rational4, rational4_coefficients
 
@@ -60,7 +60,35 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return np.where(np.isinf(p4), 0, out).astype(x.dtype, copy=False)  # NaN stays NaN
 
 
-@keeps_masks
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _rational4(x, inv_s, a, b, c):
+    """Three FMAs, two squarings and one division, no select: the loop vectorises like the tail's."""
+    t = (type(x)(1) - x) * inv_s
+    p = type(x)(1) + t * (a + t * (b + t * c))
+    p = p * p
+    return x / (p * p)
+
+
+def _from_n(n, like):
+    return rational4_from_n(type(like)(n))
+
+
+KERNEL = Kernel(_rational4, lambda n, **_: rational4_coefficients(n), from_n=_from_n, float32_from_n=True)
+
+
+MODEL = LobeModel(
+    "rational4", _value, _derivative, "rational4 x/P(t)^4", "cubicbrdf, docs/beyond.md",
+    shaders={"": shader_spec("cubicbrdf_rational4", "CubicbrdfRational4", lambda n, **_: rational4_coefficients(n),
+                             Rational4, "cubicbrdf_rational4_from_n")},
+    glsl="rational4", kernel=KERNEL,
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "tab:gray"},
+    order=70,
+)
+
+
+@public_function(MODEL)
 def rational4_lobe(x: Any, n: Any) -> Any:
     r"""The ``rational4`` lobe :math:`x / (1 + a t + b t^2 + c t^3)^4`, :math:`t = (1 - x)/s`.
 
@@ -90,11 +118,9 @@ def rational4_lobe(x: Any, n: Any) -> Any:
     >>> np.round(x**25, 4)
     array([0.    , 0.0718, 0.7778, 1.    ])
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
 
 
-@keeps_masks
+@public_function(MODEL, derivative=True)
 def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = P^{-4} + 4 x P'(t) / (s P^5)` of :func:`rational4_lobe`.
 
@@ -103,33 +129,3 @@ def rational4_lobe_derivative(x: Any, n: Any) -> Any:
     >>> round(float(rational4_lobe_derivative(1.0, 25)), 3)
     25.085
     """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
-
-
-# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
-
-def _rational4(x, inv_s, a, b, c):
-    """Three FMAs, two squarings and one division, no select: the loop vectorises like the tail's."""
-    t = (type(x)(1) - x) * inv_s
-    p = type(x)(1) + t * (a + t * (b + t * c))
-    p = p * p
-    return x / (p * p)
-
-
-def _from_n(n, like):
-    return rational4_from_n(type(like)(n))
-
-
-KERNEL = Kernel(_rational4, lambda n, **_: rational4_coefficients(n), from_n=_from_n, float32_from_n=True)
-
-
-MODEL = LobeModel(
-    "rational4", _value, _derivative, "rational4 x/P(t)^4", "cubicbrdf, docs/beyond.md",
-    shaders={"": shader_spec("cubicbrdf_rational4", "CubicbrdfRational4", lambda n, **_: rational4_coefficients(n),
-                             Rational4, "cubicbrdf_rational4_from_n")},
-    glsl="rational4", kernel=KERNEL,
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
-    colours={"": "tab:gray"},
-    order=70,
-)

@@ -18,8 +18,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import Kernel, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import cast
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
@@ -38,44 +38,6 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     # (n / d) / d: d * d would overflow in float16 from n ~ 256 (and the slope become 0)
     with np.errstate(under="ignore"):
         return to_dtype(n, x.dtype) / d / d
-
-
-@keeps_masks
-def schlick_lobe(x: Any, n: Any) -> Any:
-    r"""Schlick's lobe :math:`f(x) = x / (n - n x + x)`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    Examples
-    --------
-    >>> float(schlick_lobe(0.5, 3))
-    0.25
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def schlick_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = n / (n - n x + x)^2` of :func:`schlick_lobe`.
-
-    Examples
-    --------
-    >>> float(schlick_lobe_derivative(1.0, 7))
-    7.0
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class Schlick(NamedTuple):
@@ -111,3 +73,37 @@ MODEL = LobeModel(
     colours={"": "tab:red"},
     order=10,
 )
+
+
+@public_function(MODEL)
+def schlick_lobe(x: Any, n: Any) -> Any:
+    r"""Schlick's lobe :math:`f(x) = x / (n - n x + x)`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> float(schlick_lobe(0.5, 3))
+    0.25
+    """
+
+
+@public_function(MODEL, derivative=True)
+def schlick_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n / (n - n x + x)^2` of :func:`schlick_lobe`.
+
+    Examples
+    --------
+    >>> float(schlick_lobe_derivative(1.0, 7))
+    7.0
+    """

@@ -26,10 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, to_dtype_as_written, zero_outside
+from .._checks import to_dtype, to_dtype_as_written
 from ..coefficients import TailMonomial, TailStable, tail_coefficients, tail_stable_coefficients
-from ._forms import check_form
-from .model import Kernel, LobeModel, shader_spec
+from .model import Kernel, LobeModel, public_function, shader_spec
 from ._pieces import tail as tail_from_n
 
 __all__ = ["tail_lobe", "tail_lobe_derivative"]
@@ -54,46 +53,6 @@ def _derivative(x: np.ndarray, n: np.ndarray, form: str = "stable") -> np.ndarra
     with np.errstate(all="ignore") if form == "monomial" else np.errstate(over="ignore", under="ignore"):
         d = _denominator(x, n, form)
         return A / d / d  # not A / (d * d): d * d overflows in float16 for moderate n
-
-
-@keeps_masks
-def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""The paper's rational tail :math:`g(x) = x / (A - B x)`, meant for :math:`x < q`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-    form : {"stable", "monomial"}
-        Evaluation form (same function): see the module docstring.
-
-    Examples
-    --------
-    >>> from cubicbrdf.coefficients import split_point
-    >>> round(float(tail_lobe(split_point(25), 25)), 12)
-    0.5
-    >>> float(tail_lobe(0.3, 1))
-    0.3
-    """
-    form = check_form(form)
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n, form), scalar)
-
-
-@keeps_masks
-def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
-    r"""Derivative :math:`g'(x) = A / (A - B x)^2` of :func:`tail_lobe`.
-
-    Examples
-    --------
-    >>> float(tail_lobe_derivative(0.0, 1))
-    1.0
-    """
-    form = check_form(form)
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n, form)), scalar)
 
 
 # -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
@@ -132,3 +91,37 @@ MODEL = LobeModel(
     tags=frozenset({"demo", "float16", "paper", "tail"}), colours={"": "tab:green"},
     order=50,
 )
+
+
+@public_function(MODEL)
+def tail_lobe(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""The paper's rational tail :math:`g(x) = x / (A - B x)`, meant for :math:`x < q`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+    form : {"stable", "monomial"}
+        Evaluation form (same function): see the module docstring.
+
+    Examples
+    --------
+    >>> from cubicbrdf.coefficients import split_point
+    >>> round(float(tail_lobe(split_point(25), 25)), 12)
+    0.5
+    >>> float(tail_lobe(0.3, 1))
+    0.3
+    """
+
+
+@public_function(MODEL, derivative=True)
+def tail_lobe_derivative(x: Any, n: Any, form: str = "stable") -> Any:
+    r"""Derivative :math:`g'(x) = A / (A - B x)^2` of :func:`tail_lobe`.
+
+    Examples
+    --------
+    >>> float(tail_lobe_derivative(0.0, 1))
+    1.0
+    """
