@@ -16,8 +16,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import ClosedFormSampler, LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import ClosedFormSampler, Kernel, LobeModel, public_function, shader_spec
+from ._pieces import cast
 
 __all__ = ["exact_lobe", "exact_lobe_derivative"]
 
@@ -30,44 +31,6 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     nd = to_dtype(n, x.dtype)
     # n x^(n-1), written so that n = 1 gives exactly 1 also at x = 0.
     return nd * np.power(x, nd - 1)
-
-
-@keeps_masks
-def exact_lobe(x: Any, n: Any) -> Any:
-    r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine (N.H for Blinn-Phong, R.V for Phong), clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1; broadcasts against ``x``.
-
-    Returns
-    -------
-    numpy.ndarray or numpy scalar
-        In dtype ``numpy.result_type(x, 1.0)``.
-
-    Examples
-    --------
-    >>> float(exact_lobe(0.5, 2))
-    0.25
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def exact_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
-
-    Examples
-    --------
-    >>> float(exact_lobe_derivative(0.5, 2))
-    1.0
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class Exact(NamedTuple):
@@ -105,13 +68,63 @@ def _half_vector_pdf(mu: np.ndarray, n: np.ndarray, **_: Any) -> np.ndarray:
         return (n + 2) / (2 * np.pi) * mu ** (n + 1)
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _pow(x, n):
+    """x^n at a clamped x: a library pow per value (a runtime exponent cannot become multiplies)."""
+    return x**n
+
+
+def _from_n(n, like):
+    """n in x's dtype (saturating, as on the host)."""
+    return (cast(n, like),)
+
+
+# pow costs ~6 ns a value: threads pay off from ~2^15 values.
+KERNEL = Kernel(_pow, lambda n, **_: (n,), from_n=_from_n, parallel_min=1 << 15)
+
+
 MODEL = LobeModel(
     "exact", _value, _derivative, "exact x^n", "Phong 1975 / Blinn 1977",
     shaders={"": shader_spec("cubicbrdf_exact", "CubicbrdfExact", exact_coefficients, Exact, "cubicbrdf_exact_from_n")},
-    glsl="exact", kernel="exact", tags=frozenset({"demo", "float16", "reference"}),
+    glsl="exact", kernel=KERNEL, tags=frozenset({"demo", "float16", "reference"}),
     colours={"": "black"},
     order=0,
     closed_form_moment=_moment,
     closed_form_normalization=_normalization,
     closed_form_sampler=ClosedFormSampler(_inverse_cdf, _half_vector_pdf),
 )
+
+
+@public_function(MODEL)
+def exact_lobe(x: Any, n: Any) -> Any:
+    r"""Blinn-Phong / Phong lobe :math:`f(x) = x^n`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine (N.H for Blinn-Phong, R.V for Phong), clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1; broadcasts against ``x``.
+
+    Returns
+    -------
+    numpy.ndarray or numpy scalar
+        In dtype ``numpy.result_type(x, 1.0)``.
+
+    Examples
+    --------
+    >>> float(exact_lobe(0.5, 2))
+    0.25
+    """
+
+
+@public_function(MODEL, derivative=True)
+def exact_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n x^{n-1}` of :func:`exact_lobe`.
+
+    Examples
+    --------
+    >>> float(exact_lobe_derivative(0.5, 2))
+    1.0
+    """

@@ -22,11 +22,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, zero_outside
 from .lagarde2012 import _derivative as _sg_derivative
 from .lagarde2012 import _moment as _sg_moment
 from .lagarde2012 import _value as _sg_value
-from .model import LobeModel, shader_spec
+from .model import Kernel, LobeModel, public_function, shader_spec
+from ._pieces import cast
 
 __all__ = ["PHONG_APPROX_OFFSET", "phong_approx_lobe", "phong_approx_lobe_derivative"]
 
@@ -47,7 +47,53 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return _sg_derivative(x, _rate(n))
 
 
-@keeps_masks
+class PhongApprox(NamedTuple):
+    """The shader struct of ``phong_approx``: k = (n + 0.775) / ln 2, for exp2(k (x - 1))."""
+
+    k: np.ndarray
+
+
+def phong_approx_coefficients(n: Any, **_: Any) -> PhongApprox:
+    """The host-side coefficient (float64)."""
+    return PhongApprox((np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET) / np.log(2.0))
+
+
+def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
+    r"""Its first moment as a microfacet distribution, in closed form for every n: the spherical
+    Gaussian's (:mod:`cubicbrdf.lobes.lagarde2012`) at :math:`n + 0.775`,
+    :math:`\int_0^1 e^{-(n + 0.775)(1-x)}\,x\,dx`."""
+    return _sg_moment(_rate(n))
+
+
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _phong_approx(x, minus_rate):
+    return np.exp(minus_rate * (type(x)(1) - x))
+
+
+def _from_n(n, like):
+    """-(n + 0.775), cast as on the host."""
+    return (cast(-(n + PHONG_APPROX_OFFSET), like),)
+
+
+# -(n + 0.775) rounds once in float64, as on the host, so the product rounds like numpy's
+KERNEL = Kernel(_phong_approx, lambda n, **_: (-(n + PHONG_APPROX_OFFSET),), from_n=_from_n, parallel_min=1 << 18)
+
+
+MODEL = LobeModel(
+    "phong_approx", _value, _derivative, "Unreal PhongApprox", "Karis 2014 (Unreal Engine 4 mobile)",
+    shaders={"": shader_spec("cubicbrdf_phong_approx", "CubicbrdfPhongApprox", phong_approx_coefficients,
+                             PhongApprox, "cubicbrdf_phong_approx_from_n")},
+    glsl="phong_approx", kernel=KERNEL,
+    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "chocolate"},
+    exact_at_one=False,
+    closed_form_moment=_moment,
+    order=31,
+)
+
+
+@public_function(MODEL)
 def phong_approx_lobe(x: Any, n: Any) -> Any:
     r"""Unreal's mobile lobe :math:`f(x) = \exp((n + 0.775)(x - 1))` (Karis 2014).
 
@@ -70,11 +116,9 @@ def phong_approx_lobe(x: Any, n: Any) -> Any:
     >>> round(float(phong_approx_lobe(1.0, 25)), 6)
     1.0
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
 
 
-@keeps_masks
+@public_function(MODEL, derivative=True)
 def phong_approx_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = (n + 0.775) \exp((n + 0.775)(x - 1))` of :func:`phong_approx_lobe`.
 
@@ -83,36 +127,3 @@ def phong_approx_lobe_derivative(x: Any, n: Any) -> Any:
     >>> round(float(phong_approx_lobe_derivative(1.0, 10)), 6)
     10.775
     """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
-
-
-class PhongApprox(NamedTuple):
-    """The shader struct of ``phong_approx``: k = (n + 0.775) / ln 2, for exp2(k (x - 1))."""
-
-    k: np.ndarray
-
-
-def phong_approx_coefficients(n: Any, **_: Any) -> PhongApprox:
-    """The host-side coefficient (float64)."""
-    return PhongApprox((np.asarray(n, dtype=np.float64) + PHONG_APPROX_OFFSET) / np.log(2.0))
-
-
-def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
-    r"""Its first moment as a microfacet distribution, in closed form for every n: the spherical
-    Gaussian's (:mod:`cubicbrdf.lobes.lagarde2012`) at :math:`n + 0.775`,
-    :math:`\int_0^1 e^{-(n + 0.775)(1-x)}\,x\,dx`."""
-    return _sg_moment(_rate(n))
-
-
-MODEL = LobeModel(
-    "phong_approx", _value, _derivative, "Unreal PhongApprox", "Karis 2014 (Unreal Engine 4 mobile)",
-    shaders={"": shader_spec("cubicbrdf_phong_approx", "CubicbrdfPhongApprox", phong_approx_coefficients,
-                             PhongApprox, "cubicbrdf_phong_approx_from_n")},
-    glsl="phong_approx", kernel="karis2014",
-    tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
-    colours={"": "chocolate"},
-    exact_at_one=False,
-    closed_form_moment=_moment,
-    order=31,
-)

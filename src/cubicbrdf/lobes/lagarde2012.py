@@ -19,8 +19,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
+from ._pieces import cast
 
 __all__ = ["sg_lobe", "sg_lobe_derivative"]
 
@@ -31,39 +32,6 @@ def _value(x: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
     return to_dtype(n, x.dtype) * _value(x, n)
-
-
-@keeps_masks
-def sg_lobe(x: Any, n: Any) -> Any:
-    r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
-
-    Parameters
-    ----------
-    x : array_like
-        Cosine, clamped to [0, 1].
-    n : float or array_like
-        Specular exponent, finite and >= 1.
-
-    Examples
-    --------
-    >>> round(float(sg_lobe(0.9, 10)), 6)
-    0.367879
-    """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
-
-
-@keeps_masks
-def sg_lobe_derivative(x: Any, n: Any) -> Any:
-    r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
-
-    Examples
-    --------
-    >>> float(sg_lobe_derivative(1.0, 10))
-    10.0
-    """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
 
 
 class Sg(NamedTuple):
@@ -90,12 +58,56 @@ def _moment(n: np.ndarray, **_: Any) -> np.ndarray:
     return a / n * (1 - 1 / n) + np.exp(-n) / n
 
 
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _sg(x, minus_n):
+    return np.exp(minus_n * (type(x)(1) - x))
+
+
+def _from_n(n, like):
+    """-n, cast as on the host."""
+    return (cast(-n, like),)
+
+
+# -n is exact, so (-n) * (1 - x) rounds like the numpy backend's -n * (1 - x); exp: ~3 ns a value.
+KERNEL = Kernel(_sg, lambda n, **_: (-n,), from_n=_from_n, parallel_min=1 << 18)
+
+
 MODEL = LobeModel(
     "sg", _value, _derivative, "spherical Gaussian", "Lagarde 2012",
     shaders={"": shader_spec("cubicbrdf_sg", "CubicbrdfSg", sg_coefficients, Sg, "cubicbrdf_sg_from_n")},
-    glsl="sg", kernel="lagarde2012", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    glsl="sg", kernel=KERNEL, tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
     colours={"": "tab:purple"},
     exact_at_one=False,
     order=30,
     closed_form_moment=_moment,
 )
+
+
+@public_function(MODEL)
+def sg_lobe(x: Any, n: Any) -> Any:
+    r"""Spherical-Gaussian lobe :math:`f(x) = \exp(-n (1 - x))`.
+
+    Parameters
+    ----------
+    x : array_like
+        Cosine, clamped to [0, 1].
+    n : float or array_like
+        Specular exponent, finite and >= 1.
+
+    Examples
+    --------
+    >>> round(float(sg_lobe(0.9, 10)), 6)
+    0.367879
+    """
+
+
+@public_function(MODEL, derivative=True)
+def sg_lobe_derivative(x: Any, n: Any) -> Any:
+    r"""Derivative :math:`f'(x) = n \exp(-n (1 - x))` of :func:`sg_lobe`.
+
+    Examples
+    --------
+    >>> float(sg_lobe_derivative(1.0, 10))
+    10.0
+    """

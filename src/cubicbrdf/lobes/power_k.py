@@ -35,12 +35,14 @@ cos^k-of-scaled-angle substitutes used in real-time shading.
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import as_exponent, finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .._checks import as_exponent, to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
+from ._pieces import cast
 
 __all__ = ["DEFAULT_K", "MAX_K", "MODELS", "POW_MAX_K", "PowerK", "power_k_coefficients", "power_k_lobe", "power_k_lobe_derivative"]
 
@@ -124,7 +126,82 @@ def _check_k(k: Any) -> float:
     return float(k)
 
 
-@keeps_masks
+def _kinks(n: np.ndarray, k: float = DEFAULT_K, **_: Any) -> np.ndarray:
+    r"""Where the lobe ends: :math:`\cos^k(c\theta)` reaches 0 at :math:`c\theta = \pi/2`, and is 0 beyond.
+
+    :math:`u = 1 - \cos(\pi / 2c) = 2\sin^2(\pi / 4c)`, inside (0, 1) for c > 1; NaN (no end) otherwise.
+    """
+    c = np.sqrt(n / k)
+    with np.errstate(divide="ignore"):
+        u = 2 * np.sin(np.pi / (4 * c)) ** 2
+    return np.where(c > 1, u, np.nan)[..., None]
+
+
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+# The angle is 2 arcsin sqrt((1 - x)/2) as in the numpy backend; the scale sqrt(n/k) comes from the host, k and
+# pi/2 are uniforms, all cast to x's dtype. Float32 results differ from numpy's by up to ~5e-7 (numpy's SIMD
+# arcsin/cos round differently from the C library's, and the scale and the power amplify it): the model's own
+# float32 conditioning, which is also what separates either from float64.
+def _power_k(x, scale, k, half_pi):
+    zero = type(x)(0)
+    y = scale * (type(x)(2) * np.arcsin(np.sqrt((type(x)(1) - x) * type(x)(0.5))))
+    c = np.cos(y)
+    c = zero if c < zero else c  # NaN stays NaN, as with np.maximum
+    return zero if y >= half_pi else c**k
+
+
+def _power_k_log(x, scale, k, half_pi):
+    """k > POW_MAX_K: exp(k log1p(-2 sin^2(y/2))), the numpy backend's operations in its order."""
+    zero = type(x)(0)
+    one = type(x)(1)
+    half = type(x)(0.5)
+    y = scale * (type(x)(2) * np.arcsin(np.sqrt((one - x) * half)))
+    h = np.sin(y * half)
+    u = type(x)(2) * h * h
+    u = one if u > one else u  # NaN stays NaN, as with np.minimum
+    return zero if y >= half_pi else np.exp(k * np.log1p(-u))
+
+
+def _from_n(n, like, k64):
+    """sqrt(n / k) in float64, then cast, as on the host."""
+    return (cast(math.sqrt(n / k64), like),)
+
+
+def _power_k_kernel(piece):
+    # libm calls (~25 ns a value): threads pay off from 2^14 values
+    return Kernel(piece, lambda n, k, **_: (power_k_coefficients(n, k).scale,), from_n=_from_n,
+                  uniforms=lambda k, **_: (k, np.pi / 2), from_n_constants=lambda k, **_: (k,), parallel_min=1 << 14)
+
+
+_KERNEL = _power_k_kernel(_power_k)
+_LOG_KERNEL = _power_k_kernel(_power_k_log)
+
+
+def _kernel(k: float = DEFAULT_K, **_: Any) -> Kernel:
+    """The compiled kernel for k: cos(y)^k up to POW_MAX_K, the exp-log1p form above."""
+    return _KERNEL if k <= POW_MAX_K else _LOG_KERNEL
+
+
+def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str, order: float) -> LobeModel:
+    return LobeModel(
+        name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
+        shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
+        glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
+        exact_at_one=False, kernel=_kernel, tags=tags, colours={"": colour}, order=order, kinks=_kinks,
+    )
+
+
+_PRESET_TAGS = frozenset({"epicentre", "whole_lobe", "float16", "error_plots", "demo"})
+MODELS = (
+    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "goldenrod", 20),
+    *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour, 20 + i)
+      for i, (k, colour) in enumerate(((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive")), start=1)),
+)
+"""power_k (option ``k``) and its presets power_k2, power_k4, power_k8."""
+
+
+@public_function(MODELS[0])
 def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     r"""Power-k lobe :math:`\cos^k(\sqrt{n/k} \arccos x)`, zero past :math:`\pi/2`.
 
@@ -146,12 +223,9 @@ def power_k_lobe(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     >>> round(float(power_k_lobe(0.99, 25, k=2)), 4)
     0.7698
     """
-    k = _check_k(k)
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n, k), scalar)
 
 
-@keeps_masks
+@public_function(MODELS[0], derivative=True)
 def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     r"""Derivative :math:`k c \cos^{k-1}(c\delta) \sin(c\delta) / \sin\delta`, :math:`c = \sqrt{n/k}`.
 
@@ -160,35 +234,3 @@ def power_k_lobe_derivative(x: Any, n: Any, k: Any = DEFAULT_K) -> Any:
     >>> float(power_k_lobe_derivative(1.0, 25))
     25.0
     """
-    k = _check_k(k)
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n, k)), scalar)
-
-
-def _kinks(n: np.ndarray, k: float = DEFAULT_K, **_: Any) -> np.ndarray:
-    r"""Where the lobe ends: :math:`\cos^k(c\theta)` reaches 0 at :math:`c\theta = \pi/2`, and is 0 beyond.
-
-    :math:`u = 1 - \cos(\pi / 2c) = 2\sin^2(\pi / 4c)`, inside (0, 1) for c > 1; NaN (no end) otherwise.
-    """
-    c = np.sqrt(n / k)
-    with np.errstate(divide="ignore"):
-        u = 2 * np.sin(np.pi / (4 * c)) ** 2
-    return np.where(c > 1, u, np.nan)[..., None]
-
-
-def _model(name: str, label: str, function: str, fixed: dict, tags: frozenset, colour: str, order: float) -> LobeModel:
-    return LobeModel(
-        name, _value, _derivative, label, "cos^k of a scaled angle, as analysed by Romanyuk et al. 2023",
-        shaders={"": shader_spec(function, "CubicbrdfPowerK", power_k_coefficients, PowerK, "cubicbrdf_power_k_from_n")},
-        glsl="power_k", options={} if fixed else {"k": DEFAULT_K}, fixed=fixed, option_checks={"k": _check_k},
-        exact_at_one=False, kernel="power_k", tags=tags, colours={"": colour}, order=order, kinks=_kinks,
-    )
-
-
-_PRESET_TAGS = frozenset({"epicentre", "whole_lobe", "float16", "error_plots", "demo"})
-MODELS = (
-    _model("power_k", "power-k", "cubicbrdf_power_k", {}, frozenset(), "goldenrod", 20),
-    *(_model(f"power_k{k}", f"power-k (k={k})", f"cubicbrdf_power_k{k}", {"k": float(k)}, _PRESET_TAGS, colour, 20 + i)
-      for i, (k, colour) in enumerate(((2, "tab:brown"), (4, "tab:pink"), (8, "tab:olive")), start=1)),
-)
-"""power_k (option ``k``) and its presets power_k2, power_k4, power_k8."""

@@ -18,8 +18,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._checks import finish, keeps_masks, prepare, to_dtype, zero_outside
-from .model import LobeModel, shader_spec
+from .._checks import to_dtype
+from .model import Kernel, LobeModel, public_function, shader_spec
+from ._pieces import cast
 
 __all__ = ["schlick_lobe", "schlick_lobe_derivative"]
 
@@ -39,7 +40,42 @@ def _derivative(x: np.ndarray, n: np.ndarray) -> np.ndarray:
         return to_dtype(n, x.dtype) / d / d
 
 
-@keeps_masks
+class Schlick(NamedTuple):
+    """The shader struct of ``schlick``: n - 1 (the denominator is n - (n - 1) x)."""
+
+    nm1: np.ndarray
+
+
+def schlick_coefficients(n: Any, **_: Any) -> Schlick:
+    """The host-side coefficients (float64)."""
+    return Schlick(np.asarray(n, dtype=np.float64) - 1.0)
+
+
+# -- the compiled kernel (cubicbrdf.kernels compiles these on first use; no numba here) ------------------------
+
+def _schlick(x, nm1):
+    one = type(x)(1)
+    return x / (one + nm1 * (one - x))
+
+
+def _from_n(n, like):
+    """n - 1 in float64, then cast, as on the host."""
+    return (cast(n - 1.0, like),)
+
+
+KERNEL = Kernel(_schlick, lambda n, **_: (n - 1,), from_n=_from_n)
+
+
+MODEL = LobeModel(
+    "schlick", _value, _derivative, "Schlick 1994", "Schlick, Graphics Gems IV, 1994",
+    shaders={"": shader_spec("cubicbrdf_schlick", "CubicbrdfSchlick", schlick_coefficients, Schlick, "cubicbrdf_schlick_from_n")},
+    glsl="schlick", kernel=KERNEL, tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
+    colours={"": "tab:red"},
+    order=10,
+)
+
+
+@public_function(MODEL)
 def schlick_lobe(x: Any, n: Any) -> Any:
     r"""Schlick's lobe :math:`f(x) = x / (n - n x + x)`.
 
@@ -60,11 +96,9 @@ def schlick_lobe(x: Any, n: Any) -> Any:
     >>> float(schlick_lobe(0.5, 3))
     0.25
     """
-    x, n, scalar = prepare(x, n)
-    return finish(_value(x, n), scalar)
 
 
-@keeps_masks
+@public_function(MODEL, derivative=True)
 def schlick_lobe_derivative(x: Any, n: Any) -> Any:
     r"""Derivative :math:`f'(x) = n / (n - n x + x)^2` of :func:`schlick_lobe`.
 
@@ -73,25 +107,3 @@ def schlick_lobe_derivative(x: Any, n: Any) -> Any:
     >>> float(schlick_lobe_derivative(1.0, 7))
     7.0
     """
-    xa, n, scalar = prepare(x, n)
-    return finish(zero_outside(x, _derivative(xa, n)), scalar)
-
-
-class Schlick(NamedTuple):
-    """The shader struct of ``schlick``: n - 1 (the denominator is n - (n - 1) x)."""
-
-    nm1: np.ndarray
-
-
-def schlick_coefficients(n: Any, **_: Any) -> Schlick:
-    """The host-side coefficients (float64)."""
-    return Schlick(np.asarray(n, dtype=np.float64) - 1.0)
-
-
-MODEL = LobeModel(
-    "schlick", _value, _derivative, "Schlick 1994", "Schlick, Graphics Gems IV, 1994",
-    shaders={"": shader_spec("cubicbrdf_schlick", "CubicbrdfSchlick", schlick_coefficients, Schlick, "cubicbrdf_schlick_from_n")},
-    glsl="schlick", kernel="schlick1994", tags=frozenset({"demo", "epicentre", "error_plots", "float16", "tail", "whole_lobe"}),
-    colours={"": "tab:red"},
-    order=10,
-)
