@@ -85,6 +85,14 @@ def mp_reference(method, x, n, k=4):
         k = [sum(mpmath.mpf(p) * s**j for j, p in enumerate(poly)) for poly in polys]
         u = 1 - x
         return x * mpmath.power(2, -(n - 1) / mpmath.log(2) * sum(kj * u ** (j + 1) for j, kj in enumerate(k)))
+    if method == "exp2lin":
+        # x exp2(c (x - 1)), c = (n - 1) k1(s) / ln 2, k1 from the fitted constants (their definition),
+        # evaluated here at 50 digits
+        from cubicbrdf.coefficients import EXP2LIN_POLYNOMIAL
+
+        _, s = mp_split(n)
+        k1 = 1 + s * sum(mpmath.mpf(p) * s**j for j, p in enumerate(EXP2LIN_POLYNOMIAL))
+        return x * mpmath.power(2, (n - 1) / mpmath.log(2) * k1 * (x - 1))
     if method == "phong_approx":
         return mpmath.exp((n + mpmath.mpf("0.775")) * (x - 1))  # Karis 2014, Unreal's PhongApprox
     q, _ = mp_split(n)
@@ -146,6 +154,12 @@ def np_reference(model, x, n):
         k = [sum(p * s**j for j, p in enumerate(poly)) for poly in polys]
         u = 1 - x
         return x * np.exp2(-(n - 1) / np.log(2) * sum(kj * u ** (j + 1) for j, kj in enumerate(k)))
+    if model == "exp2lin":
+        from cubicbrdf.coefficients import EXP2LIN_POLYNOMIAL
+
+        s = -np.expm1(-np.log(2) / n)
+        k1 = 1 + s * sum(p * s**j for j, p in enumerate(EXP2LIN_POLYNOMIAL))
+        return x * np.exp2((n - 1) / np.log(2) * k1 * (x - 1))
     if model == "phong_approx":
         return np.exp((n + 0.775) * (x - 1))
     if model.startswith("power_k"):

@@ -259,6 +259,13 @@ def _tolerance(method: str, form: str | None, n: float, x: np.ndarray, ref: np.n
             arg = np.abs(n * np.log2(x.astype(np.float64)))
         arg = np.where(np.isfinite(arg), arg, 0)
         return ref * (np.log(2) * n * 2.0**-21 + (3 + 2 * arg) * 2.0**-23) + 1e-7
+    if method == "exp2lin":
+        # x c - c: a compiler that does not fuse it (llvmpipe, and a C compiler without contraction) rounds
+        # x c first, |x c| 2^-24 in the exponent, a relative ln 2 |x c| 2^-24 in the lobe (n 6e-8 near x = 1)
+        from cubicbrdf.coefficients import exp2lin_coefficients
+
+        c = np.asarray(exp2lin_coefficients(n).c, np.float32).astype(np.float64)
+        return 1e-5 + ref * np.log(2) * c * np.asarray(x, np.float64) * 2.0**-24 * 1.05
     return 1e-5
 
 

@@ -40,6 +40,8 @@ def _tolerance(name: str, n, x: np.ndarray, ref: np.ndarray):
     from test_export import _tolerance as gl_tolerance
 
     glsl = LOBE_METHODS[name].glsl  # the shader file: power-k's presets share power_k's
+    if glsl == "exp2lin":  # its unfused MAD's rounding, beside the coefficient's float32 bound
+        return BOUND + gl_tolerance(glsl, None, n.astype(np.float64), x, ref) - 1e-5
     return gl_tolerance(glsl, None, n, x, ref) if glsl in ("exact", "power_k") else BOUND
 
 
@@ -167,7 +169,7 @@ def _check(name: str, got: np.ndarray, x: np.ndarray, n: np.ndarray) -> float:
     bad = (err > tol) & keep
     assert not bad.any(), (name, float(n[bad][0]), float(x[bad][0]), float(err[bad].max()))
     worst = float(err[keep].max())
-    if LOBE_METHODS[name].glsl not in ("exact", "power_k"):
+    if LOBE_METHODS[name].glsl not in ("exact", "power_k", "exp2lin"):  # exp2lin: its unfused MAD (above)
         assert worst <= BOUND, (name, worst)
     return worst
 

@@ -44,12 +44,15 @@ import numpy as np
 from ._checks import as_exponent
 
 __all__ = [
+    "EXP2LIN_ACCURATE_FROM",
+    "EXP2LIN_POLYNOMIAL",
     "EXP2POLY_POLYNOMIALS",
     "EXP2POLY_SPLIT",
     "FROM_N_POLYNOMIALS",
     "POLY8_POLYNOMIALS",
     "RATIONAL4_POLYNOMIALS",
     "CubicMonomial",
+    "Exp2lin",
     "Exp2poly",
     "Poly8",
     "Rational4",
@@ -58,6 +61,7 @@ __all__ = [
     "TailStable",
     "cubic_coefficients",
     "cubic_stable_coefficients",
+    "exp2lin_coefficients",
     "exp2poly_coefficients",
     "exp2poly_k",
     "poly8_coefficients",
@@ -510,3 +514,55 @@ def exp2poly_coefficients(n: Any) -> Exp2poly:
         c3 = np.where(k4 == 0.0, 0.0, -m * np.where(k4 == 0.0, 1.0, k4))  # 0 above the split, also for m = inf
     # "+ 0.0": the -0.0 of -m k at n = 1 (and of c3 above the split) becomes 0.0
     return Exp2poly(*(_scalar_or_array(v + 0.0) for v in (c0, c1, c2, c3)))
+
+
+# ---------------------------------------------------------------- beyond the paper: exp2lin
+EXP2LIN_POLYNOMIAL = (0.6022550163848014, 0.5584709019008811, -0.009710833249218804)
+"""Constants of ``exp2lin``'s :math:`k_1 = 1 + s (a_0 + s (a_1 + s a_2))` (Horner's rule in s).
+
+Fitted by ``scripts/fit_exp2lin.py``: the per-n minimax k1 (the larger of
+whole-lobe absolute error / (1/255) and epicentre relative error / 0.2 %) on
+48 log-spaced n in [30, 1e5], (k1 - 1)/s fitted by a quadratic in s and
+refined so that the closed form matches the per-n optimum for every n >= 40.
+As s -> 0 (n -> infinity), k1 -> 1 + 0.6023 s.
+"""
+
+EXP2LIN_ACCURATE_FROM = 42.8
+"""The exponent from which ``exp2lin`` meets both accuracy goals at every n.
+
+Below it one coefficient cannot follow x^n: at n = 42.798 the fit reaches
+1/255 of whole-lobe absolute error and 0.2 % of epicentre relative error at
+once (``scripts/fit_exp2lin.py``); at n = 20 the errors are 0.82 % and
+0.42 %, at n = 2 3.8 % and 2.2 %.
+"""
+
+
+class Exp2lin(NamedTuple):
+    r"""Coefficient of :math:`x\,2^{c (x - 1)}`: :math:`c = (n - 1) k_1 / \ln 2`."""
+
+    c: np.ndarray
+
+
+def exp2lin_coefficients(n: Any) -> Exp2lin:
+    r"""Coefficient of the ``exp2lin`` lobe :math:`x\,2^{c (x - 1)}` (the shader struct), float64.
+
+    .. math::
+
+        c = \frac{n - 1}{\ln 2}\, k_1(s), \qquad k_1 = 1 + s (a_0 + s (a_1 + s a_2)), \qquad
+        s = 1 - 0.5^{1/n}
+
+    with the :math:`a_j` of :data:`EXP2LIN_POLYNOMIAL`. n = 1 gives c = 0 and
+    f = x exactly.
+
+    Examples
+    --------
+    >>> float(exp2lin_coefficients(1).c)
+    0.0
+    >>> round(float(exp2lin_coefficients(100).c / (99 / np.log(2))), 6)  # k1 = 1 + 0.6023 s + ...
+    1.004187
+    """
+    n = as_exponent(n)
+    s = -np.expm1(-_LN2 / n)
+    with _quiet():  # (n - 1) / ln 2 overflows only for n > ~1e308
+        c = (n - 1.0) / _LN2 * (1.0 + s * _horner(EXP2LIN_POLYNOMIAL, s))
+    return Exp2lin(_scalar_or_array(c + 0.0))

@@ -183,6 +183,16 @@ CubicbrdfExp2poly cubicbrdf_exp2poly_from_n(float n) {
     return c;
 }
 
+// ops: add=2 mul=3 fma=8 div=0 rcp=1 transcendental=0 compare=0 select=0
+CubicbrdfExp2lin cubicbrdf_exp2lin_from_n(float n) {
+    // c = (n - 1) k1 / ln 2, k1 = 1 + s (a0 + s (a1 + s a2)): EXP2LIN_POLYNOMIAL
+    float u = 1.0 / n;
+    float s = u * (0.5 + (1.0 - u) * cubicbrdf_from_n_gap(u));
+    CubicbrdfExp2lin c;
+    c.c = (n - 1.0) * 1.4426950408889634 * (1.0 + s * (${lin0} + s * (${lin1} + s * ${lin2})));
+    return c;
+}
+
 // ops: add=1 mul=1 fma=0 div=0 rcp=0 transcendental=0 compare=0 select=0
 CubicbrdfPhongApprox cubicbrdf_phong_approx_from_n(float n) {
     CubicbrdfPhongApprox c;

@@ -17,7 +17,7 @@ import re
 from functools import cache
 from string import Template
 
-from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
+from ..coefficients import (EXP2LIN_POLYNOMIAL, EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
                             RATIONAL4_POLYNOMIALS)
 from ..lobes import get_model
 from ..lobes.model import parse_model_name
@@ -41,6 +41,7 @@ def from_n_source() -> str:
     values.update({f"e{side}{i + 1}{j}": repr(float(p)) for side, polys in zip("ls", EXP2POLY_POLYNOMIALS)
                    for i, poly in enumerate(polys) for j, p in enumerate(poly)})
     values["esplit"] = repr(float(EXP2POLY_SPLIT))
+    values.update({f"lin{j}": repr(float(p)) for j, p in enumerate(EXP2LIN_POLYNOMIAL)})
     return Template(glsl_source("from_n")).substitute(values)
 
 

@@ -40,12 +40,12 @@ import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
-from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
+from ..coefficients import (EXP2LIN_POLYNOMIAL, EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
                             RATIONAL4_POLYNOMIALS)
 # declared without numba (the models' pieces call them), compiled here
-from ..lobes._pieces import cast, cubic, exp2poly, poly8, rational4, split, tail
+from ..lobes._pieces import cast, cubic, exp2lin, exp2poly, poly8, rational4, split, tail
 
-__all__ = ["cast", "cubic", "exp2poly", "narrow", "poly8", "rational4", "split", "tail"]
+__all__ = ["cast", "cubic", "exp2lin", "exp2poly", "narrow", "poly8", "rational4", "split", "tail"]
 
 _LN2 = math.log(2.0)
 _INV_LN2 = 1.0 / _LN2
@@ -234,3 +234,27 @@ def _exp2poly64(n):
 
 
 _by_dtype(exp2poly, _exp2poly32, _exp2poly64)
+
+
+# ---------------------------------------------------------------- exp2lin
+_LIN32 = tuple(np.float32(v) for v in EXP2LIN_POLYNOMIAL)
+
+
+@njit(inline="always")
+def _exp2lin32(n):
+    """glsl/from_n.glsl's steps in float32: c = (n - 1) / ln 2 * (1 + s (a0 + s (a1 + s a2)))."""
+    u = _ONE32 / n
+    s = u * (_HALF32 + (_ONE32 - u) * _gap32(u))
+    return _sat((n - _ONE32) * _INV_LN2_32 * (_ONE32 + s * (_LIN32[0] + s * (_LIN32[1] + s * _LIN32[2]))),
+                _F32(_F32_MAX))
+
+
+@njit(inline="always")
+def _exp2lin64(n):
+    """The host's closed form, operation for operation."""
+    s = -math.expm1(-_LN2 / n)
+    a0, a1, a2 = EXP2LIN_POLYNOMIAL
+    return _sat((n - 1.0) / _LN2 * (1.0 + s * (a0 + s * (a1 + s * a2))), _F64_MAX)
+
+
+_by_dtype(exp2lin, _exp2lin32, _exp2lin64)

@@ -9,7 +9,7 @@ plain Python they only raise.
 - :func:`cast`: a float64 value in the dtype of ``like``, saturating at its
   largest finite value (the host's :func:`~cubicbrdf._checks.to_dtype`);
 - :func:`cubic`, :func:`tail`, :func:`split`, :func:`rational4`,
-  :func:`poly8`, :func:`exp2poly`: a model's coefficients from one
+  :func:`poly8`, :func:`exp2poly`, :func:`exp2lin`: a model's coefficients from one
   element's n: in float32 the in-shader forms of ``glsl/from_n.glsl``
   (polynomials in 1/n, no transcendental function), in float64 the host's
   closed forms, operation for operation.
@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["cast", "cubic", "exp2poly", "poly8", "rational4", "split", "tail"]
+__all__ = ["cast", "cubic", "exp2lin", "exp2poly", "poly8", "rational4", "split", "tail"]
 
 
 def _compiled_only(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -80,3 +80,9 @@ def poly8(n):
 def exp2poly(n):
     """``(c0, c1, c2, c3)`` of exp2poly at n."""
     _raise("exp2poly")
+
+
+@_compiled_only
+def exp2lin(n):
+    """``c`` of exp2lin at n."""
+    _raise("exp2lin")
