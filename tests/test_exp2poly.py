@@ -117,14 +117,23 @@ def test_float32_within_1e6_of_float64():
 def test_recommendations_are_accurate_and_cheapest_on_the_measurements():
     for target in TARGETS:
         name = recommended_method(target)
-        acc = MEASURED["accuracy"][name]
+        accuracy = MEASURED["accuracy_on"].get(target, MEASURED["accuracy"])
+        acc = accuracy[name]
         assert acc["whole_lobe_abs"] <= ACCURACY_GOALS["whole_lobe_abs"]
         assert acc["epicentre_rel"] <= ACCURACY_GOALS["epicentre_rel"]
         costs = MEASURED["cost"][target]["ratio_to_pow"]
-        accurate = [m for m, a in MEASURED["accuracy"].items() if a["whole_lobe_abs"] <= ABS_GOAL
+        accurate = [m for m, a in accuracy.items() if m != "source" and a["whole_lobe_abs"] <= ABS_GOAL
                     and a["epicentre_rel"] <= REL_GOAL and m in costs]
         assert costs[name] == min(costs[m] for m in accurate), target
         assert MEASURED["cost"][target]["source"]
+
+
+def test_the_accurate_run_agrees_with_the_worst_errors():
+    # a model meets both goals at every measured n exactly when its run is the whole range
+    for accuracy in (MEASURED["accuracy"], MEASURED["accuracy_on"]["software"]):
+        for m, a in accuracy.items():
+            everywhere = a["whole_lobe_abs"] <= ABS_GOAL and a["epicentre_rel"] <= REL_GOAL
+            assert everywhere == (a["accurate_over"] == [1.0, 1e5]), m
 
 
 def test_the_measured_accuracy_agrees_with_the_lobes():

@@ -1,8 +1,14 @@
 """Which lobe to use where: :func:`recommended_method`, chosen by measured cost among the accurate models.
 
-The accuracy goals (:data:`ACCURACY_GOALS`): over every real n in [1, 1e5],
-whole-lobe absolute error at most 1/255 of the peak (below 8-bit
-visibility) and relative error in the epicentre (x^n >= 1/2) at most 0.2 %.
+The accuracy goals (:data:`ACCURACY_GOALS`): whole-lobe absolute error at
+most 1/255 of the peak (below 8-bit visibility) and relative error in the
+epicentre (x^n >= 1/2) at most 0.2 %, over every real n in [1, 1e5] or,
+for one material's exponent n, at n (a model's ``accurate_over``: the
+measured exponents, first and last, of the longest run over which it meets
+both). Accuracy is the model's own on GPUs and CPUs (float32 there follows
+float64 within 1e-6), and for ``"software"`` what Mesa's llvmpipe computes,
+which does not fuse multiply-adds (``exp2lin`` loses its accuracy there above
+n ~ 3e4).
 Among the models that meet both, the cheapest on the target, by the cost
 measurements in :mod:`cubicbrdf._measured` (each a ratio to pow measured in
 the same run; its ``source`` says what, where and with which compiler;
@@ -13,9 +19,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from ._checks import normalise_name
+from ._checks import as_exponent, normalise_name
 
-__all__ = ["ACCURACY_GOALS", "TARGETS", "recommended_method"]
+__all__ = ["ACCURACY_GOALS", "MEASURED_N", "TARGETS", "recommended_method"]
 
 ACCURACY_GOALS = {"whole_lobe_abs": 1 / 255, "epicentre_rel": 0.002}
 """Worst whole-lobe absolute error and epicentre relative error allowed, over n in [1, 1e5]."""
@@ -34,19 +40,39 @@ def _measured() -> dict[str, Any]:
     return MEASURED
 
 
-def _accurate() -> list[str]:
-    return [m for m, a in _measured()["accuracy"].items()
-            if a["whole_lobe_abs"] <= ACCURACY_GOALS["whole_lobe_abs"]
-            and a["epicentre_rel"] <= ACCURACY_GOALS["epicentre_rel"]]
+MEASURED_N = (1.0, 1e5)
+"""The exponents over which the accuracy was measured: :func:`recommended_method` takes n in this range."""
 
 
-def recommended_method(target: Any = "cpu") -> str:
+def _accurate(target: str, n: float | None) -> list[str]:
+    """Models meeting both goals on ``target`` at every measured n (``n`` None) or over a run holding ``n``."""
+    measured = _measured()
+    accuracy = measured["accuracy_on"].get(target, measured["accuracy"])
+    lo, hi = MEASURED_N if n is None else (n, n)
+    return [m for m, a in accuracy.items()
+            if a["accurate_over"] is not None and a["accurate_over"][0] <= lo and hi <= a["accurate_over"][1]]
+
+
+def _exponent(n: Any) -> float | None:
+    if n is None:
+        return None
+    value = as_exponent(n)
+    if value.ndim or not value <= MEASURED_N[1]:
+        raise ValueError(f"n must be one exponent in [1, 1e5] (the measured range), got {n!r}")
+    return float(value)
+
+
+def recommended_method(target: Any = "cpu", n: Any = None) -> str:
     """The model to use on ``target``: the cheapest measured one that meets :data:`ACCURACY_GOALS`.
 
     Parameters
     ----------
     target : {"gpu", "cpu", "software"}
         Where the lobe runs (:data:`TARGETS`).
+    n : float, optional
+        One material's exponent, in [1, 1e5]: the cheapest model accurate at
+        n (a shader permutation per material, as engines choose one).
+        Without it, the cheapest model accurate for every n.
 
     Returns
     -------
@@ -56,7 +82,7 @@ def recommended_method(target: Any = "cpu") -> str:
     Raises
     ------
     ValueError
-        If ``target`` is not one of :data:`TARGETS`.
+        If ``target`` is not one of :data:`TARGETS`, or ``n`` is not one exponent in [1, 1e5].
 
     Examples
     --------
@@ -64,9 +90,12 @@ def recommended_method(target: Any = "cpu") -> str:
     'exact'
     >>> recommended_method("cpu")  # one exp2 beats log2 + exp2 in numba's float32 loops
     'exp2poly'
+    >>> recommended_method("gpu", n=200)  # two issue slots a light where pow takes three
+    'exp2lin'
     """
     if not isinstance(target, str) or normalise_name(target, "target") not in TARGETS:
         raise ValueError(f"target must be one of {', '.join(map(repr, TARGETS))}, got {target!r}")
-    costs = _measured()["cost"][normalise_name(target, "target")]["ratio_to_pow"]
-    candidates = [m for m in _accurate() if costs.get(m) is not None]
+    target = normalise_name(target, "target")
+    costs = _measured()["cost"][target]["ratio_to_pow"]
+    candidates = [m for m in _accurate(target, _exponent(n)) if costs.get(m) is not None]
     return min(candidates, key=lambda m: costs[m])
