@@ -32,7 +32,7 @@ import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from types import ModuleType
+from types import MappingProxyType, ModuleType
 from typing import Any
 
 import numpy as np
@@ -81,7 +81,9 @@ __all__ = [
     "models_tagged",
     "parse_model_name",
     "register_model",
+    "ResolvedModel",
     "resolve_model",
+    "resolved_model",
     "shader_spec",
     "variants",
     "combined_lobe",
@@ -217,10 +219,101 @@ def register_model(source: LobeModel | str | os.PathLike, *, replace: bool = Fal
         raise
 
 
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class ResolvedModel:
+    """A model name resolved once: the :class:`LobeModel` and its full, checked options.
+
+    What :func:`resolved_model` returns and what the tools below the public
+    functions pass on, so that a name is parsed and its options checked once,
+    where it comes in. Every function that takes a method name takes one too
+    (without options of its own: it has them already).
+
+    Attributes
+    ----------
+    model : LobeModel
+        The registered model.
+    options : mapping
+        Its options, defaults, presets' fixed values and ``form`` included, checked
+        (read-only, in :meth:`LobeModel.resolve_options`' order).
+
+    Examples
+    --------
+    >>> choice = resolved_model("combined:monomial")
+    >>> choice.name, choice.form, choice.key
+    ('combined', 'monomial', 'combined:monomial')
+    >>> resolved_model("power_k4").kwargs
+    {'k': 4.0}
+    """
+
+    model: LobeModel
+    options: Mapping[str, Any]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
+
+    @property
+    def name(self) -> str:
+        """The model's name (``"combined"``)."""
+        return self.model.name
+
+    @property
+    def form(self) -> str:
+        """Its form (``"stable"``, ``"monomial"``), ``""`` for a model without forms."""
+        return self.options.get("form", "")
+
+    @property
+    def key(self) -> str:
+        """The one spelling of model and form (:func:`model_key`): ``"combined"``, ``"combined:monomial"``."""
+        return model_key(self.model.name, self.options)
+
+    @property
+    def shader(self) -> ShaderSpec:
+        """The :class:`ShaderSpec` of its form."""
+        return self.model.shaders[self.form]
+
+    @property
+    def kwargs(self) -> dict[str, Any]:
+        """Its options as a new dict, to pass on as keywords."""
+        return dict(self.options)
+
+    def __repr__(self) -> str:
+        return f"ResolvedModel({self.key!r}, {dict(self.options)!r})"
+
+    def _identity(self) -> tuple[str, tuple[tuple[str, Any], ...]]:
+        return self.model.name, tuple(sorted(self.options.items()))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ResolvedModel):
+            return NotImplemented
+        return self.model is other.model and self._identity() == other._identity()
+
+    def __hash__(self) -> int:
+        return hash(self._identity())
+
+
+def resolved_model(method: Any, options: Mapping[str, Any] | None = None) -> ResolvedModel:
+    """A method name (``MODEL`` or ``MODEL:FORM``) and its options, resolved: a :class:`ResolvedModel`.
+
+    A :class:`ResolvedModel` is returned as it is (it may not come with options).
+
+    Examples
+    --------
+    >>> resolved_model("Combined", {"form": "monomial"}).key
+    'combined:monomial'
+    """
+    if isinstance(method, ResolvedModel):
+        if options:
+            raise TypeError(f"options {dict(options)!r} go with a method name; a resolved model "
+                            f"{method.key!r} has its own")
+        return method
+    return ResolvedModel(*resolve_model(method, options))
+
+
 def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tuple[LobeModel, dict[str, Any]]:
     """The model a name stands for (``MODEL`` or ``MODEL:FORM``) and its full, checked options.
 
-    A form in the name and a ``form`` option must agree.
+    A form in the name and a ``form`` option must agree. A :class:`ResolvedModel`
+    (without options) gives its own model and options.
 
     Examples
     --------
@@ -228,6 +321,9 @@ def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tupl
     >>> model.name, options
     ('combined', {'form': 'monomial'})
     """
+    if isinstance(method, ResolvedModel):
+        choice = resolved_model(method, options)
+        return choice.model, choice.kwargs
     options = dict(options or {})
     name, named = parse_model_name(method, what="method")
     if "form" in named and "form" in options and check_form(options["form"]) != named["form"]:
@@ -237,7 +333,9 @@ def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tupl
 
 
 def get_model(method: Any) -> LobeModel:
-    """Return the :class:`LobeModel` for a method name (normalised, validated)."""
+    """Return the :class:`LobeModel` for a method name (normalised, validated) or a :class:`ResolvedModel`."""
+    if isinstance(method, ResolvedModel):
+        return method.model
     return LOBE_METHODS[check_choice(method, LOBE_METHODS)]
 
 
@@ -293,7 +391,8 @@ def lobe(x: Any, n: Any, method: str = "combined", backend: str = "auto", **opti
         broadcasts against ``x`` (ValueError if it cannot). NaN, inf, n < 1:
         ValueError naming ``n`` and showing the value; non-real: TypeError.
     method : str, default "combined"
-        One of :data:`LOBE_METHODS` (the paper's combined function by default).
+        One of :data:`LOBE_METHODS` (the paper's combined function by default), or a
+        :class:`ResolvedModel`.
     backend : {"auto", "numpy", "numba"}, default "auto"
         ``"numpy"``: the numpy evaluators of :mod:`cubicbrdf.lobes`.
         ``"numba"``: the fused compiled kernels of :mod:`cubicbrdf.kernels`
