@@ -2,14 +2,14 @@
 
 A *resolution* is any of (found with :mod:`ast`, so comments and docstrings do not count):
 
-- ``call``: a call of ``resolve_model``, ``get_model``, ``parse_model_name`` or ``resolve``
+- ``call``: a call of ``resolve_model``, ``resolved_model``, ``get_model`` or ``parse_model_name``
   (``cubicbrdf.lobes``' resolvers), however imported;
 - ``lookup``: ``LOBE_METHODS[...]``, ``registry()[...]``, ``LOBE_METHODS.get(...)``,
   ``name in LOBE_METHODS`` and ``check_choice(..., LOBE_METHODS)``: a model looked up by name;
 - ``table``: ``SHADER_LOBES[...]``, a derived table read by a model key;
 - ``split``: ``.split(":")``, ``.partition(":")`` or ``.rpartition(":")``, a model name taken apart by
-  hand (the two splits of text that is not a model name, a ``module:function`` and a ``host:port``,
-  are left out by the name they split, :data:`NOT_MODEL_NAMES`).
+  hand (splits of text that is no model name, a ``module:function``, a ``host:port`` and a
+  ``/proc/cpuinfo`` line, are left out by the name they split, :data:`NOT_MODEL_NAMES`).
 
 Walking the registry (``LOBE_METHODS.items()``, ``variants()``, ``models_tagged``) enumerates models
 and resolves no name: it is not counted. Run from the repository root::
@@ -26,10 +26,10 @@ from collections import Counter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "src" / "cubicbrdf"
-RESOLVERS = {"resolve_model", "get_model", "parse_model_name", "resolve"}
+RESOLVERS = {"resolve_model", "resolved_model", "get_model", "parse_model_name"}
 REGISTRIES = {"LOBE_METHODS", "_REGISTRY"}
 TABLES = {"SHADER_LOBES"}
-NOT_MODEL_NAMES = {("explorer/page.py", "where"), ("explorer/server.py", "host")}
+NOT_MODEL_NAMES = {("explorer/page.py", "where"), ("explorer/server.py", "host"), ("bench/machine.py", "line")}
 
 
 def _name(node: ast.AST) -> str | None:
