@@ -23,6 +23,7 @@ from cubicbrdf.glsl.export import (
     table_source,
 )
 from cubicbrdf.glsl.translate import _C_NAMES, to_dialect
+from cubicbrdf.lobes import resolved_model
 from cubicbrdf.render.gl import _fragment_source
 
 N_VALUES = (1, 2, 5, 25, 100, 256, 1000)
@@ -180,7 +181,7 @@ def test_every_shader_that_shades_includes_the_one_illumination_source():
     assert illumination_source() == glsl
     for key in ("combined", "exact", "cubic:monomial"):
         for sphere in (False, True):
-            src = _fragment_source(key, sphere)
+            src = _fragment_source(resolved_model(key), sphere)
             assert glsl in src and "$" not in src
             assert f"float f = {SHADER_LOBES[key].function}(x, lobe);" in src
             assert "cubicbrdf_illumination(N, L, V, u_light_rgb[i].rgb, m, f)" in src

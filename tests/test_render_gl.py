@@ -17,6 +17,7 @@ from cubicbrdf import LOBE_METHODS
 from cubicbrdf.glsl import SHADER_LOBES, library_source
 from cubicbrdf.render.image_diff import agreement
 from cubicbrdf.render.cpu import render_cpu
+from cubicbrdf.lobes import resolved_model
 from cubicbrdf.render.gl import Renderer, _fragment_source, time_frames
 from cubicbrdf.render.scene import Camera, Light, Material, Scene, SceneObject, Sphere, builtin_scene, load_scene_file
 
@@ -35,7 +36,7 @@ def test_fragment_shader_pastes_the_glsl_library():
     for key in ("exact", "combined", "schlick", "cubic:monomial"):
         lobe = SHADER_LOBES[key]
         for sphere in (False, True):
-            src = _fragment_source(key, sphere)
+            src = _fragment_source(resolved_model(key), sphere)
             assert library_source([key]) in src
             assert f"uniform {lobe.struct} u_lobe;" in src and f"{lobe.function}(x, lobe)" in src
             assert f"{lobe.load}(u_lobe)" in src and "$" not in src

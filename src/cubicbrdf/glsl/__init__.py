@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import as_exponent
-from ..lobes import registry, resolve_model
+from ..lobes import ResolvedModel, registry, resolved_model
 from ..lobes.model import ShaderSpec, model_key, resolve_path
 from ..lobes.model import version as _registry_version
 
@@ -120,8 +120,8 @@ SHADER_LOBES: Mapping[str, ShaderLobe] = _ShaderTable()
 """Every model and form in shader code, keyed ``model`` or ``model:form`` (derived from the registry)."""
 
 
-def shader_lobe(method: str, **options: Any) -> ShaderLobe:
-    """The :class:`ShaderLobe` of a method name and its options (``form``, ``k``).
+def shader_lobe(method: str | ResolvedModel, **options: Any) -> ShaderLobe:
+    """The :class:`ShaderLobe` of a method name and its options (``form``, ``k``), or of a resolved model.
 
     Examples
     --------
@@ -130,16 +130,15 @@ def shader_lobe(method: str, **options: Any) -> ShaderLobe:
     >>> shader_lobe("cubic", form="monomial").struct
     'CubicbrdfCubicMonomial'
     """
-    model, resolved = resolve_model(method, options)
-    return SHADER_LOBES[model_key(model.name, resolved)]
+    return SHADER_LOBES[resolved_model(method, options).key]
 
 
-def shader_uniforms(method: str, n: Any, **options: Any) -> dict[str, float]:
+def shader_uniforms(method: str | ResolvedModel, n: Any, **options: Any) -> dict[str, float]:
     """Coefficient struct values of a lobe at exponent ``n``, computed in float64.
 
     Parameters
     ----------
-    method : str
+    method : str or ResolvedModel
         Lobe method name; ``options`` as for :func:`cubicbrdf.lobe`.
     n : float
         Specular exponent, finite and >= 1 (a single value: one material).
@@ -154,12 +153,12 @@ def shader_uniforms(method: str, n: Any, **options: Any) -> dict[str, float]:
     >>> shader_uniforms("tail", 1.0)
     {'alpha': 1.0, 'beta': 0.0}
     """
-    model, resolved = resolve_model(method, options)
+    choice = resolved_model(method, options)
     n = as_exponent(n)
     if n.ndim:
         raise TypeError(f"n must be a single number for shader uniforms, got an array of shape {n.shape}")
-    lobe = SHADER_LOBES[model_key(model.name, resolved)]
-    values = lobe.uniforms(n[()], **resolved)
+    lobe = SHADER_LOBES[choice.key]
+    values = lobe.uniforms(n[()], **choice.options)
     return {field: values[field] for field in lobe.fields}
 
 

@@ -19,8 +19,9 @@ from string import Template
 
 from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
                             RATIONAL4_POLYNOMIALS)
-from ..lobes import get_model
-from ..lobes.model import parse_model_name
+from typing import Any
+
+from ..lobes import ResolvedModel, resolved_model
 from . import glsl_source
 
 __all__ = ["from_n_call", "from_n_library", "from_n_operation_counts", "from_n_options", "from_n_source"]
@@ -55,7 +56,7 @@ def _from_n_blocks() -> dict[str, str]:
     return blocks
 
 
-def from_n_options(method: str) -> dict[str, float]:
+def from_n_options(method: str | ResolvedModel) -> dict[str, float]:
     """The free options of a model's ``from_n`` call, with their defaults: the variables :func:`from_n_call`
     leaves in it (power_k's ``{"k": 4.0}``; a preset's fixed options are literals there, so ``{}``).
 
@@ -64,22 +65,34 @@ def from_n_options(method: str) -> dict[str, float]:
     >>> from_n_options("power_k"), from_n_options("power_k4"), from_n_options("combined:monomial")
     ({'k': 4.0}, {}, {})
     """
-    name, _ = parse_model_name(method)
-    return {k: float(v) for k, v in get_model(name).options.items() if k != "form"}
+    return _free_options(_choice(method))
 
 
-def from_n_call(method: str, prefix: str = "") -> str:
+def _choice(method: Any) -> ResolvedModel:
+    """The model a method name stands for, and its form (its other options: the model's defaults)."""
+    return resolved_model(method, what="model")
+
+
+def _free_options(choice: ResolvedModel) -> dict[str, float]:
+    return {k: float(v) for k, v in choice.model.options.items() if k != "form"}
+
+
+def from_n_call(method: str | ResolvedModel, prefix: str = "") -> str:
     """``from_n(n[, option...])``: a preset's fixed options as literals, free ones as variables named
     ``prefix + option`` (BRDF Explorer's sliders, a shader's own parameters or uniforms). ``method`` may name a
     form (``"combined:monomial"``: the paper's formulas computed in float32, without the stable forms' accuracy
     bound)."""
-    name, options = parse_model_name(method)
-    model = get_model(name)
-    spec = model.shader(**options)
+    return _call(_choice(method), prefix, method)
+
+
+def _call(choice: ResolvedModel, prefix: str = "", shown: Any = None) -> str:
+    """:func:`from_n_call` of a resolved model (``shown``: the name its errors show)."""
+    spec = choice.shader
     if not spec.from_n:
-        raise ValueError(f"model {method!r} has no in-shader from_n function (coefficients from the host only)")
-    fixed = [repr(float(value)) for value in model.fixed.values()]
-    return f"{spec.from_n}({', '.join(['n', *fixed, *(prefix + k for k in from_n_options(method))])})"
+        shown = choice.key if shown is None or isinstance(shown, ResolvedModel) else shown
+        raise ValueError(f"model {shown!r} has no in-shader from_n function (coefficients from the host only)")
+    fixed = [repr(float(value)) for value in choice.model.fixed.values()]
+    return f"{spec.from_n}({', '.join(['n', *fixed, *(prefix + k for k in _free_options(choice))])})"
 
 
 def from_n_library(calls: list[str]) -> str:
@@ -102,7 +115,7 @@ def from_n_library(calls: list[str]) -> str:
     return "\n\n".join(blocks[name] for name in wanted)
 
 
-def from_n_operation_counts(method: str) -> dict[str, int]:
+def from_n_operation_counts(method: str | ResolvedModel) -> dict[str, int]:
     """Operations of one call of a model's ``from_n`` (callees included), computed from its GLSL.
 
     The kinds are those of :func:`cubicbrdf.glsl.operation_counts`, defined
@@ -126,10 +139,11 @@ def from_n_operation_counts(method: str) -> dict[str, int]:
     from . import OPERATION_KINDS
     from .op_count import count_operations, defined_functions
 
-    name = from_n_call(method).split("(")[0]
+    choice = _choice(method)
+    name = _call(choice, shown=method).split("(")[0]
     source = from_n_source()
     if name not in defined_functions(source):
-        source = glsl_source(get_model(parse_model_name(method)[0]).glsl)
+        source = glsl_source(choice.model.glsl)
         if name not in defined_functions(source):
             raise ValueError(f"neither from_n.glsl nor the model's GLSL file defines {name!r}")
     counts = count_operations(source, name)

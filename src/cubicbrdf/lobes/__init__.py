@@ -291,10 +291,11 @@ class ResolvedModel:
         return hash(self._identity())
 
 
-def resolved_model(method: Any, options: Mapping[str, Any] | None = None) -> ResolvedModel:
+def resolved_model(method: Any, options: Mapping[str, Any] | None = None, *, what: str = "method") -> ResolvedModel:
     """A method name (``MODEL`` or ``MODEL:FORM``) and its options, resolved: a :class:`ResolvedModel`.
 
     A :class:`ResolvedModel` is returned as it is (it may not come with options).
+    ``what`` names the argument in errors.
 
     Examples
     --------
@@ -306,14 +307,15 @@ def resolved_model(method: Any, options: Mapping[str, Any] | None = None) -> Res
             raise TypeError(f"options {dict(options)!r} go with a method name; a resolved model "
                             f"{method.key!r} has its own")
         return method
-    return ResolvedModel(*resolve_model(method, options))
+    return ResolvedModel(*resolve_model(method, options, what=what))
 
 
-def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tuple[LobeModel, dict[str, Any]]:
+def resolve_model(method: Any, options: Mapping[str, Any] | None = None, *,
+                  what: str = "method") -> tuple[LobeModel, dict[str, Any]]:
     """The model a name stands for (``MODEL`` or ``MODEL:FORM``) and its full, checked options.
 
     A form in the name and a ``form`` option must agree. A :class:`ResolvedModel`
-    (without options) gives its own model and options.
+    (without options) gives its own model and options. ``what`` names the argument in errors.
 
     Examples
     --------
@@ -325,9 +327,9 @@ def resolve_model(method: Any, options: Mapping[str, Any] | None = None) -> tupl
         choice = resolved_model(method, options)
         return choice.model, choice.kwargs
     options = dict(options or {})
-    name, named = parse_model_name(method, what="method")
+    name, named = parse_model_name(method, what=what)
     if "form" in named and "form" in options and check_form(options["form"]) != named["form"]:
-        raise ValueError(f"method {method!r} contradicts form={options['form']!r}")
+        raise ValueError(f"{what} {method!r} contradicts form={options['form']!r}")
     model = LOBE_METHODS[name]
     return model, model.resolve_options({**options, **named})
 

@@ -35,8 +35,8 @@ import numpy as np
 
 from .._checks import _real_array, as_exponent
 from ..coefficients import split_gap
-from ..lobes import model_key, resolve_model, variants
-from .normalization import _gauss_legendre, _panels, normalization
+from ..lobes import ResolvedModel, resolved_model, variants
+from .normalization import _gauss_legendre, _panels, normalization_of
 
 __all__ = ["FurnaceResult", "directional_albedo", "furnace"]
 
@@ -71,13 +71,13 @@ def _phi_breaks(sv: np.ndarray, cv: np.ndarray, sh: np.ndarray, ch: np.ndarray) 
     return np.sort(stack, axis=-1)
 
 
-def _albedo_one_n(model, options: dict, n: float, cos_v: np.ndarray) -> np.ndarray:
+def _albedo_one_n(choice: ResolvedModel, n: float, cos_v: np.ndarray) -> np.ndarray:
     """A(theta_v) with the lobe's own c_n, for one n and an array of cos(theta_v) in (0, 1]."""
+    model, options = choice.model, choice.options
     u, wu = _u_nodes(model, n, options)
     ch = 1 - u
     sh = np.sqrt(np.maximum(u * (2 - u), 0))
-    d = float(normalization(n, model.name, **_user_options(model, options))) * np.maximum(
-        model.value(ch, np.asarray(n), **options), 0)
+    d = float(normalization_of(n, choice)) * np.maximum(model.value(ch, np.asarray(n), **options), 0)
     cv = cos_v[:, None, None]  # (A, U, Phi)
     sv = np.sqrt(np.maximum(1 - cos_v * cos_v, 0))[:, None, None]
     breaks = _phi_breaks(sv, cv, sh[None, :, None], ch[None, :, None])  # (A, U, 1, 6)
@@ -96,12 +96,7 @@ def _albedo_one_n(model, options: dict, n: float, cos_v: np.ndarray) -> np.ndarr
     return inner @ (d * wu)
 
 
-def _user_options(model, resolved: dict) -> dict:
-    """The options a user passes for a resolved set (presets' fixed values are not options)."""
-    return {k: v for k, v in resolved.items() if k in model.options}
-
-
-def directional_albedo(n: Any, method: str = "exact", cos_theta: Any = 1.0, *, drop_in: bool = False,
+def directional_albedo(n: Any, method: str | ResolvedModel = "exact", cos_theta: Any = 1.0, *, drop_in: bool = False,
                        **options: Any) -> Any:
     r"""Specular directional albedo :math:`A(\theta_v)` of :func:`~cubicbrdf.brdf` with white Fresnel.
 
@@ -109,7 +104,7 @@ def directional_albedo(n: Any, method: str = "exact", cos_theta: Any = 1.0, *, d
     ----------
     n : float or array_like
         Exponent(s), finite and >= 1; broadcasts with ``cos_theta``.
-    method : str
+    method : str or ResolvedModel
         A registered lobe model; ``**options`` its options.
     cos_theta : float or array_like
         :math:`N\cdot V` of the incident (viewing) direction, in (0, 1]
@@ -129,7 +124,7 @@ def directional_albedo(n: Any, method: str = "exact", cos_theta: Any = 1.0, *, d
     >>> round(float(directional_albedo(100.0, "combined", 1.0, drop_in=True)), 4)
     1.8843
     """
-    model, resolved = resolve_model(method, options)
+    choice = resolved_model(method, options)
     na = as_exponent(n)
     cv = _real_array(cos_theta, "cos_theta").astype(np.float64)
     bad = ~((cv > 0) & (cv <= 1))
@@ -139,9 +134,9 @@ def directional_albedo(n: Any, method: str = "exact", cos_theta: Any = 1.0, *, d
     out = np.empty(nb.shape)
     for value in np.unique(nb):
         where = nb == value
-        albedo = _albedo_one_n(model, resolved, float(value), cb[where].reshape(-1))
+        albedo = _albedo_one_n(choice, float(value), cb[where].reshape(-1))
         if drop_in:
-            albedo = albedo * ((value + 2) / (2 * np.pi)) / float(normalization(value, method, **options))
+            albedo = albedo * ((value + 2) / (2 * np.pi)) / float(normalization_of(value, choice))
         out[where] = albedo
     return out[()] if out.ndim == 0 else out
 
@@ -197,10 +192,9 @@ def furnace(n: Any, cos_theta: Any, methods: Any = None) -> FurnaceResult:
         keys.insert(0, "exact")
     result = FurnaceResult(na, cv)
     for key in keys:
-        model, resolved = resolve_model(key)
-        spelled = model_key(model.name, resolved)
-        own = directional_albedo(na[:, None], key, cv[None, :])
-        scale = ((na + 2) / (2 * np.pi)) / normalization(na, key)
-        result.own[spelled] = own
-        result.drop_in[spelled] = own * scale[:, None]
+        choice = resolved_model(key)
+        own = directional_albedo(na[:, None], choice, cv[None, :])
+        scale = ((na + 2) / (2 * np.pi)) / normalization_of(na, choice)
+        result.own[choice.key] = own
+        result.drop_in[choice.key] = own * scale[:, None]
     return result

@@ -41,8 +41,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import as_exponent, check_choice
-from ..lobes import lobe, resolve_model
-from .microfacet import fresnel_schlick, reflectance, scale, vcavity_term
+from ..lobes import ResolvedModel, lobe, resolved_model
+from .microfacet import _check_drop_in, fresnel_schlick, reflectance, scale_of, vcavity_term
 from .normalization import MAX_QUADRATURE_N, has_closed_form
 from .sampling import STEPS_PER_OCTAVE, half_vector_pdf, sample_half_vector
 
@@ -50,12 +50,13 @@ __all__ = ["LocalBSDF", "scale_interpolated"]
 
 
 @cache
-def _scale_grid(method: str, options_key: tuple, drop_in: bool, top: int) -> np.ndarray:
+def _scale_grid(choice: ResolvedModel, drop_in: bool, top: int) -> np.ndarray:
     j = np.arange(top + 4)
-    return np.log(scale(2.0 ** (j / STEPS_PER_OCTAVE), method, drop_in=drop_in, **dict(options_key)))
+    return np.log(scale_of(2.0 ** (j / STEPS_PER_OCTAVE), choice, drop_in))
 
 
-def scale_interpolated(n: Any, method: str = "exact", *, drop_in: bool = False, **options: Any) -> np.ndarray:
+def scale_interpolated(n: Any, method: str | ResolvedModel = "exact", *, drop_in: bool = False,
+                       **options: Any) -> np.ndarray:
     r""":math:`c_n` for many exponents at once: 4-point Lagrange interpolation of :math:`\ln c` in :math:`\log_2 n`.
 
     Closed forms (a model that declares one, as ``exact`` and ``sg``;
@@ -75,15 +76,20 @@ def scale_interpolated(n: Any, method: str = "exact", *, drop_in: bool = False, 
     >>> bool(np.isclose(scale_interpolated(37.0, "combined"), normalization(37.0, "combined"), rtol=1e-9))
     True
     """
-    model, _ = resolve_model(method, options)
+    return _interpolated(n, resolved_model(method, options), drop_in)
+
+
+def _interpolated(n: Any, choice: ResolvedModel, drop_in: Any) -> np.ndarray:
+    """:func:`scale_interpolated` of a resolved model."""
     na = as_exponent(n)
-    if drop_in or has_closed_form(model):  # closed forms: exact, cheap
-        return scale(na, method, drop_in=drop_in, **options)
+    if drop_in or has_closed_form(choice.model):  # closed forms: exact, cheap
+        _check_drop_in(drop_in)
+        return scale_of(na, choice, drop_in)
     if np.any(na > MAX_QUADRATURE_N):
         raise ValueError(f"n must be <= {MAX_QUADRATURE_N:g} here, got {float(np.max(na))!r}")
     position = STEPS_PER_OCTAVE * np.log2(na)
     top = int(np.ceil((np.max(position, initial=0.0) + 1) / 256.0)) * 256  # the grid grows in blocks: few rebuilds
-    grid = _scale_grid(method, tuple(sorted(options.items())), bool(drop_in), top)
+    grid = _scale_grid(choice, bool(drop_in), top)
     start = np.clip(np.floor(position).astype(np.int64) - 1, 0, top)  # nodes start .. start + 3 around n
     t = position - start
     y = [grid[start + k] for k in range(4)]
@@ -134,6 +140,11 @@ class LocalBSDF:
     cosine : {"blinn", "phong"}
         The microfacet BRDF (N.H) or the lobe of R.V (module docstring).
 
+    Attributes
+    ----------
+    resolved : ResolvedModel
+        ``method`` and ``options`` resolved once, when the BSDF is made: what its methods evaluate.
+
     Examples
     --------
     >>> import numpy as np
@@ -150,9 +161,11 @@ class LocalBSDF:
     options: dict = field(default_factory=dict)
     drop_in: bool = False
     cosine: str = "blinn"
+    resolved: ResolvedModel | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        resolve_model(self.method, self.options)  # unknown models and options fail here, once
+        # unknown models and options fail here, once
+        object.__setattr__(self, "resolved", resolved_model(self.method, self.options))
         check_choice(self.cosine, ("blinn", "phong"), what="cosine")
 
     # -- pieces ------------------------------------------------------------------------------------
@@ -160,9 +173,9 @@ class LocalBSDF:
         """:math:`c_n`: computed for one exponent, interpolated for an array of them."""
         na = np.asarray(n, dtype=np.float64)
         if na.ndim == 0 or na.size == 1:
-            return scale(float(na.reshape(-1)[0]) if na.size else 1.0, self.method, drop_in=self.drop_in,
-                         **self.options) * np.ones(na.shape)
-        return scale_interpolated(na, self.method, drop_in=self.drop_in, **self.options)
+            _check_drop_in(self.drop_in)
+            return scale_of(float(na.reshape(-1)[0]) if na.size else 1.0, self.resolved, self.drop_in) * np.ones(na.shape)
+        return _interpolated(na, self.resolved, self.drop_in)
 
     @staticmethod
     def _reflectances(specular: Any, diffuse: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -201,10 +214,10 @@ class LocalBSDF:
         na = np.asarray(n, dtype=np.float64)
         c = self.scale(na)
         if self.cosine == "phong":  # rho_s c_n max(f(R.wo), 0)
-            f = lobe(np.clip(_dot(_mirror(wi), wo), 0, 1), na, self.method, backend="numpy", **self.options)
+            f = lobe(np.clip(_dot(_mirror(wi), wo), 0, 1), na, self.resolved, backend="numpy")
             spec = (c * np.maximum(f, 0))[..., None] * f0
         else:
-            f = lobe(np.clip(nh, 0, 1), na, self.method, backend="numpy", **self.options)
+            f = lobe(np.clip(nh, 0, 1), na, self.resolved, backend="numpy")
             d = c * np.maximum(f, 0)
             spec = (d * vcavity_term(nl, nv, nh, vh))[..., None] * fresnel_schlick(vh[..., None], f0)
         above = ((nl > 0) & (nv > 0))[..., None]
@@ -218,11 +231,11 @@ class LocalBSDF:
         f0, rho = self._reflectances(specular, diffuse)
         ps = self._specular_probability(wi[..., 2], f0, rho, parts)
         if self.cosine == "phong":  # wo itself drawn about R: no Jacobian
-            p_spec = half_vector_pdf(np.clip(_dot(_mirror(wi), wo), -1, 1), n, self.method, **self.options)
+            p_spec = half_vector_pdf(np.clip(_dot(_mirror(wi), wo), -1, 1), n, self.resolved)
         else:
             h = _normalise(wi + wo)
             vh = _dot(wi, h)
-            p_h = half_vector_pdf(h[..., 2], n, self.method, **self.options)
+            p_h = half_vector_pdf(h[..., 2], n, self.resolved)
             with np.errstate(invalid="ignore", divide="ignore"):
                 p_spec = np.where(vh > 0, p_h / (4 * vh), 0.0)
         p_diff = np.maximum(wo[..., 2], 0) / np.pi
@@ -242,8 +255,7 @@ class LocalBSDF:
         shape = np.broadcast_shapes(wi.shape[:-1], u0.shape, u1.shape, u2.shape, np.shape(n))
         wi = np.broadcast_to(wi, shape + (3,))
         ps = np.broadcast_to(self._specular_probability(wi[..., 2], f0, rho, parts), shape)
-        h, _ = sample_half_vector(np.broadcast_to(u1, shape), np.broadcast_to(u2, shape), n, self.method,
-                                  **self.options)
+        h, _ = sample_half_vector(np.broadcast_to(u1, shape), np.broadcast_to(u2, shape), n, self.resolved)
         if self.cosine == "phong":  # h's direction about R (in R's frame) instead of about N
             tangent, bitangent, axis = _frame(_mirror(wi))
             reflected = h[..., :1] * tangent + h[..., 1:2] * bitangent + h[..., 2:] * axis

@@ -45,8 +45,8 @@ import numpy as np
 
 from .._checks import _real_array, as_exponent, check_shapes
 from ..geometry import half_vector, normalize
-from ..lobes import lobe, resolve_model
-from .normalization import normalization
+from ..lobes import ResolvedModel, lobe, resolved_model
+from .normalization import normalization_of
 
 __all__ = ["brdf", "brdf_from_cosines", "distribution", "fresnel_schlick", "phong_brdf", "reflectance", "scale",
            "vcavity_term"]
@@ -105,7 +105,7 @@ def vcavity_term(n_dot_l: Any, n_dot_v: Any, n_dot_h: Any, v_dot_h: Any) -> np.n
     return np.where(ok, term, 0)
 
 
-def scale(n: Any, method: str = "exact", *, drop_in: bool = False, **options: Any) -> Any:
+def scale(n: Any, method: str | ResolvedModel = "exact", *, drop_in: bool = False, **options: Any) -> Any:
     r"""The factor :math:`c_n` of D: the lobe's own (:func:`normalization`) or, ``drop_in``, :math:`(n+2)/(2\pi)`.
 
     Examples
@@ -113,16 +113,25 @@ def scale(n: Any, method: str = "exact", *, drop_in: bool = False, **options: An
     >>> float(scale(25.0, "combined", drop_in=True)) == 27 / (2 * np.pi)
     True
     """
+    _check_drop_in(drop_in)
+    return scale_of(n, resolved_model(method, options), drop_in)  # the same checks of method and options either way
+
+
+def _check_drop_in(drop_in: Any) -> None:
     if not isinstance(drop_in, (bool, np.bool_)):  # "no" or 2 would read as True
         raise TypeError(f"drop_in must be True or False, got {drop_in!r}")
+
+
+def scale_of(n: Any, choice: ResolvedModel, drop_in: bool) -> Any:
+    """:func:`scale` of a resolved model (``drop_in`` checked already)."""
     if drop_in:
-        resolve_model(method, options)  # the same checks of method and options either way
         out = (as_exponent(n) + 2) / (2 * np.pi)
         return out[()] if out.ndim == 0 else out
-    return normalization(n, method, **options)
+    return normalization_of(n, choice)
 
 
-def distribution(n_dot_h: Any, n: Any, method: str = "exact", *, drop_in: bool = False, **options: Any) -> np.ndarray:
+def distribution(n_dot_h: Any, n: Any, method: str | ResolvedModel = "exact", *, drop_in: bool = False,
+                 **options: Any) -> np.ndarray:
     r"""The microfacet distribution :math:`D(h) = c_n \max(f(N\cdot H), 0)` (module docstring).
 
     Parameters
@@ -131,7 +140,7 @@ def distribution(n_dot_h: Any, n: Any, method: str = "exact", *, drop_in: bool =
         :math:`N \cdot H`; 0 below the surface. Its dtype is kept.
     n : float or array_like
         Specular exponent(s), finite and >= 1.
-    method : str
+    method : str or ResolvedModel
         A registered lobe model.
     drop_in : bool
         False: :math:`c_n` of the lobe itself; True: Blinn-Phong's
@@ -145,8 +154,10 @@ def distribution(n_dot_h: Any, n: Any, method: str = "exact", *, drop_in: bool =
     """
     x = np.asarray(n_dot_h)
     dtype = np.result_type(x, 1.0)
-    c = scale(n, method, drop_in=drop_in, **options)
-    f = lobe(np.clip(x, 0, 1).astype(dtype), n, method, backend="numpy", **options)
+    _check_drop_in(drop_in)
+    choice = resolved_model(method, options)
+    c = scale_of(n, choice, drop_in)
+    f = lobe(np.clip(x, 0, 1).astype(dtype), n, choice, backend="numpy")
     return (np.asarray(c).astype(dtype) * np.maximum(f, 0)).astype(dtype, copy=False)
 
 

@@ -49,7 +49,7 @@ import numpy as np
 
 from .._checks import as_exponent
 from ..coefficients import split_gap
-from ..lobes import resolve_model
+from ..lobes import ResolvedModel, resolved_model
 from ..lobes.model import LobeModel
 
 __all__ = ["MAX_QUADRATURE_N", "hemisphere_moment", "normalization"]
@@ -106,7 +106,7 @@ def _quadrature_moment(model: LobeModel, n: np.ndarray, options: dict[str, Any])
     return out.reshape(n.shape)
 
 
-def hemisphere_moment(n: Any, method: str = "exact", **options: Any) -> Any:
+def hemisphere_moment(n: Any, method: str | ResolvedModel = "exact", **options: Any) -> Any:
     r"""The lobe's first moment :math:`I(n) = \int_0^1 \max(f(x), 0)\,x\,dx`.
 
     :math:`\int_{\Omega^+} f(N\cdot H)(N\cdot H)\,d\omega = 2\pi I(n)`; the
@@ -117,7 +117,7 @@ def hemisphere_moment(n: Any, method: str = "exact", **options: Any) -> Any:
     n : float or array_like
         Specular exponent(s), finite and >= 1 (<= :data:`MAX_QUADRATURE_N`
         for models without a closed form).
-    method : str
+    method : str or ResolvedModel
         A registered lobe model (``MODEL`` or ``MODEL:FORM``).
     **options
         The model's options (``k`` for ``power_k``, ``form``).
@@ -134,7 +134,12 @@ def hemisphere_moment(n: Any, method: str = "exact", **options: Any) -> Any:
     >>> round(float(hemisphere_moment(25.0, "combined")), 6)
     0.058037
     """
-    model, resolved = resolve_model(method, options)
+    return moment_of(n, resolved_model(method, options))
+
+
+def moment_of(n: Any, choice: ResolvedModel) -> Any:
+    """:func:`hemisphere_moment` of a resolved model."""
+    model, resolved = choice.model, choice.options
     na = as_exponent(n)
     if model.closed_form_moment is not None:
         out = model.closed_form_moment(na, **resolved)
@@ -150,7 +155,7 @@ def hemisphere_moment(n: Any, method: str = "exact", **options: Any) -> Any:
     return out[()] if out.ndim == 0 else out
 
 
-def normalization(n: Any, method: str = "exact", **options: Any) -> Any:
+def normalization(n: Any, method: str | ResolvedModel = "exact", **options: Any) -> Any:
     r"""The factor :math:`c_n` that makes :math:`D(h) = c_n f(N \cdot H)` a normalised microfacet distribution.
 
     .. math:: c_n = \Big(2\pi \int_0^1 \max(f(x), 0)\,x\,dx\Big)^{-1},
@@ -166,7 +171,7 @@ def normalization(n: Any, method: str = "exact", **options: Any) -> Any:
     n : float or array_like
         Specular exponent(s), finite and >= 1 (<= :data:`MAX_QUADRATURE_N`,
         1e8, for models without a closed form; ValueError naming n beyond).
-    method : str, default "exact"
+    method : str or ResolvedModel, default "exact"
         A registered lobe model (``MODEL`` or ``MODEL:FORM``); unknown names:
         ValueError.
     **options
@@ -193,8 +198,13 @@ def normalization(n: Any, method: str = "exact", **options: Any) -> Any:
     >>> np.round(normalization([5.0, 100.0], "combined") / normalization([5.0, 100.0]), 4)
     array([0.8859, 0.4697])
     """
-    model, resolved = resolve_model(method, options)
+    return normalization_of(n, resolved_model(method, options))
+
+
+def normalization_of(n: Any, choice: ResolvedModel) -> Any:
+    """:func:`normalization` of a resolved model."""
+    model = choice.model
     if model.closed_form_normalization is not None:  # the closed form itself, not 1 / (2 pi I(n)) rounded twice
-        out = np.asarray(model.closed_form_normalization(as_exponent(n), **resolved), dtype=np.float64)
+        out = np.asarray(model.closed_form_normalization(as_exponent(n), **choice.options), dtype=np.float64)
         return out[()] if out.ndim == 0 else out
-    return 1.0 / (2.0 * np.pi * hemisphere_moment(n, method, **options))
+    return 1.0 / (2.0 * np.pi * moment_of(n, choice))

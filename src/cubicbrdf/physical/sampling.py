@@ -55,7 +55,7 @@ import numpy as np
 
 from .._checks import _real_array, as_exponent, check_shapes
 from ..coefficients import split_gap
-from ..lobes import model_key, resolve_model
+from ..lobes import ResolvedModel, resolved_model
 from ..lobes.model import version
 from .normalization import MAX_QUADRATURE_N
 
@@ -70,7 +70,7 @@ STEPS_PER_OCTAVE = 32
 _CELL_NODES = 8
 
 
-def sampling_kind(method: str = "exact", **options: Any) -> str:
+def sampling_kind(method: str | ResolvedModel = "exact", **options: Any) -> str:
     """``"closed form"`` for a model that declares a ``closed_form_sampler``, ``"table"`` for the tabulated inverse CDF.
 
     Examples
@@ -78,8 +78,7 @@ def sampling_kind(method: str = "exact", **options: Any) -> str:
     >>> sampling_kind("exact"), sampling_kind("combined")
     ('closed form', 'table')
     """
-    model, _ = resolve_model(method, options)
-    return "table" if model.closed_form_sampler is None else "closed form"
+    return "table" if resolved_model(method, options).model.closed_form_sampler is None else "closed form"
 
 
 def _on_the_cosine_grid(u: np.ndarray) -> np.ndarray:
@@ -146,16 +145,13 @@ class _Tables:
 
 
 @cache
-def _tables(method: str, options_key: tuple, registry_version: int) -> _Tables:
-    model, resolved = resolve_model(method, dict(options_key))
-    return _Tables(model, resolved)
+def _tables(choice: ResolvedModel, registry_version: int) -> _Tables:
+    return _Tables(choice.model, choice.kwargs)
 
 
-def _tables_for(method: str, options: dict) -> _Tables:
-    model, resolved = resolve_model(method, options)
-    key = model_key(model.name, {"form": resolved.get("form", "")})
-    given = tuple(sorted((k, v) for k, v in options.items() if k != "form"))
-    return _tables(key, given, version())
+def _tables_for(choice: ResolvedModel) -> _Tables:
+    """The tables of a model and its options (one set for each, kept until the registry changes)."""
+    return _tables(choice, version())
 
 
 def _grid(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -198,7 +194,7 @@ def _edge(i: np.ndarray, n: np.ndarray) -> np.ndarray:
     return np.where(i >= TABLE_CELLS, 1.0, e)
 
 
-def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any) -> Any:
+def half_vector_pdf(n_dot_h: Any, n: Any, method: str | ResolvedModel = "exact", **options: Any) -> Any:
     r"""The density (per solid angle) with which :func:`sample_half_vector` draws a half vector.
 
     The declared closed-form sampler's pdf (``exact``:
@@ -229,7 +225,8 @@ def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any)
     >>> bool(np.isclose(half_vector_pdf(1.0, 25.0), 27 / (2 * np.pi)))
     True
     """
-    model, resolved = resolve_model(method, options)
+    choice = resolved_model(method, options)
+    model, resolved = choice.model, choice.options
     x = _real_array(n_dot_h, "n_dot_h")
     dtype = np.result_type(x, np.float32)
     sampler = model.closed_form_sampler
@@ -240,12 +237,12 @@ def half_vector_pdf(n_dot_h: Any, n: Any, method: str = "exact", **options: Any)
     if sampler is not None:
         out = sampler.pdf(mu, na, **resolved)
     else:
-        out = _table_pdf_u(1 - mu, na, _tables_for(method, options)) / (2 * np.pi)
+        out = _table_pdf_u(1 - mu, na, _tables_for(choice)) / (2 * np.pi)
     out = np.where(above, out, 0).astype(dtype)
     return out[()] if out.ndim == 0 else out
 
 
-def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **options: Any) -> tuple[Any, Any]:
+def sample_half_vector(u1: Any, u2: Any, n: Any, method: str | ResolvedModel = "exact", **options: Any) -> tuple[Any, Any]:
     r"""Draw half vectors with density :math:`\propto D(h)(N\cdot H)` of the lobe ``method``: (h, pdf).
 
     Parameters
@@ -280,7 +277,8 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     >>> bool(np.allclose(pdf, half_vector_pdf(h[:, 2], 25.0)))
     True
     """
-    model, resolved = resolve_model(method, options)
+    choice = resolved_model(method, options)
+    model, resolved = choice.model, choice.options
     a, b = _real_array(u1, "u1"), _real_array(u2, "u2")
     for arr, name in ((a, "u1"), (b, "u2")):
         bad = ~((arr >= 0) & (arr < 1))
@@ -294,7 +292,7 @@ def sample_half_vector(u1: Any, u2: Any, n: Any, method: str = "exact", **option
     if sampler is not None:
         u = sampler.inverse_cdf(a64, n64, **resolved)
     else:
-        u = _sample_table(a64, n64, _tables_for(method, options))
+        u = _sample_table(a64, n64, _tables_for(choice))
     mu = 1 - u
     sin_theta = np.sqrt(np.maximum(u * (2 - u), 0))
     phi = 2 * np.pi * b64

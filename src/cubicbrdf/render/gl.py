@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from ..glsl import library_source, shader_lobe, shader_uniforms
-from ..lobes import resolve_model
+from ..lobes import ResolvedModel
 from .context import describe_context, supported_samples
 from .limits import check_render_exponents, check_size
 from .resources import GLResources, shader_file
@@ -87,17 +87,14 @@ _INV_TWO_PI = 0.15915494309189535
 _INV_PI = 0.3183098861837907
 
 
-def _mapped_call(lobe_key: str) -> tuple[str, tuple[str, ...]]:
+def _mapped_call(choice: ResolvedModel) -> tuple[str, tuple[str, ...]]:
     """The model's in-shader ``from_n`` call and the names of its free options (uniforms ``u_option_<name>``)."""
     from ..glsl.in_shader import from_n_call, from_n_options
-    from ..lobes import get_model
 
-    model_name, _, form = lobe_key.partition(":")
-    model = get_model(model_name)
-    if not model.shader(**({"form": form} if form else {})).from_n:
-        raise ValueError(f"model {lobe_key!r} has no in-shader coefficients (from_n), so it cannot follow an exponent "
+    if not choice.shader.from_n:
+        raise ValueError(f"model {choice.key!r} has no in-shader coefficients (from_n), so it cannot follow an exponent "
                          f"map on the GL renderer")
-    return from_n_call(lobe_key), tuple(from_n_options(lobe_key))
+    return from_n_call(choice), tuple(from_n_options(choice))
 
 
 SCALE_TABLE_SIZE = 128
@@ -112,8 +109,11 @@ _PHYSICAL_ACCUMULATE = (
     "        colour += cubicbrdf_physical_illumination(N, L, V, irradiance, m, f, c_n);")
 
 
-def scale_table(lobe_key: str, options: Any = ()) -> np.ndarray:
-    """The table of :data:`SCALE_TABLE_SIZE` values ln(c_n / ((n + 2)/2 pi)) a mapped object's physical shading reads."""
+def scale_table(lobe_key: str | ResolvedModel, options: Any = ()) -> np.ndarray:
+    """The table of :data:`SCALE_TABLE_SIZE` values ln(c_n / ((n + 2)/2 pi)) a mapped object's physical shading reads.
+
+    ``lobe_key`` is a method name (with ``options``) or a :class:`~cubicbrdf.lobes.ResolvedModel`.
+    """
     from ..physical import normalization
 
     log2n = np.linspace(0.0, SCALE_TABLE_OCTAVES, SCALE_TABLE_SIZE)
@@ -122,21 +122,22 @@ def scale_table(lobe_key: str, options: Any = ()) -> np.ndarray:
 
 
 @cache
-def _fragment_source(lobe_key: str, sphere: bool, early_out: bool = False, convention: str | None = None,
-                     shading: str = "paper") -> str:
+def _fragment_source(choice: ResolvedModel, sphere: bool, early_out: bool = False,
+                     convention: str | None = None, shading: str = "paper") -> str:
+    """The fragment shader of one lobe, its model resolved (a material's ``resolved``)."""
     from ..conventions import CONVENTION_FUNCTIONS
-    from ..glsl import SHADER_LOBES, glsl_source
+    from ..glsl import glsl_source
     from ..glsl.export import illumination_source
     from ..glsl.in_shader import from_n_library
 
-    lobe = SHADER_LOBES[lobe_key]
+    lobe = shader_lobe(choice)
     skip = early_out and lobe.support is not None
-    library = library_source([lobe_key])
+    library = library_source([choice.key])
     if convention is None:
         declarations = ""
         setup = f"{lobe.struct} lobe = {lobe.load}(u_lobe);"
     else:  # n from the exponent map, coefficients per fragment
-        call, free = _mapped_call(lobe_key)
+        call, free = _mapped_call(choice)
         library += "\n" + from_n_library([call]) + "\n" + glsl_source("conventions")
         declarations = "uniform sampler2D u_exponent_map;   // r of the map's convention (LINEAR, u repeats, v clamps)\n"
         declarations += "".join(f"uniform float u_option_{name};\n" for name in free)
@@ -256,11 +257,12 @@ class Renderer:
         """Renderer, vendor and version strings of the context."""
         return describe_context(self.ctx)
 
-    def _program(self, lobe_key: str, sphere: bool, convention: str | None = None, shading: str = "paper") -> Any:
-        key = (lobe_key, sphere, convention, shading)
+    def _program(self, choice: ResolvedModel, sphere: bool, convention: str | None = None,
+                 shading: str = "paper") -> Any:
+        key = (choice.key, sphere, convention, shading)  # one program a form: other options are uniforms
         if key not in self._programs:
             self._programs[key] = self.gl.program(shader_file("scene.vert"),
-                                                  _fragment_source(lobe_key, sphere, self.early_out, convention, shading))
+                                                  _fragment_source(choice, sphere, self.early_out, convention, shading))
         return self._programs[key]
 
     def _map_texture(self, exponent_map: ExponentMap) -> Any:
@@ -329,28 +331,28 @@ class Renderer:
         self._size = None
         self._readback = None
 
-    def _lobe_values(self, material: Material) -> tuple[str, dict[str, float]]:
-        key = (material.model, material.n, tuple(sorted(material.options.items())))
+    def _lobe_values(self, material: Material) -> dict[str, float]:
+        """The lobe's coefficient uniforms (float64 on the host) at the material's n."""
+        key = ("lobe", material.resolved, material.n)
         if key not in self._uniform_cache:
-            lobe = shader_lobe(material.model, **material.options)
-            self._uniform_cache[key] = (lobe.key, shader_uniforms(material.model, material.n, **material.options))
+            self._uniform_cache[key] = shader_uniforms(material.resolved, material.n)
         return self._uniform_cache[key]
 
     def _physical_values(self, material: Material) -> dict[str, Any]:
         """Physical shading's per-object uniforms: c_n (float64 on the host), rho_d and F0 clipped to [0, 1]."""
         from ..physical import normalization
 
-        key = ("scale", material.model, material.n, tuple(sorted(material.options.items())))
+        key = ("scale", material.resolved, material.n)
         if key not in self._uniform_cache:
-            self._uniform_cache[key] = float(normalization(material.n, material.model, **material.options))
+            self._uniform_cache[key] = float(normalization(material.n, material.resolved))
         return {"u_scale": self._uniform_cache[key], "u_k_d": 1.0, "u_k_s": 1.0,
                 "u_diffuse": np.clip(np.multiply(material.k_d, material.diffuse_color), 0, 1),
                 "u_specular": np.clip(np.multiply(material.k_s, material.specular_color), 0, 1)}
 
     def _scale_table(self, material: Material) -> bytes:
-        key = ("table", material.model, tuple(sorted(material.options.items())))
+        key = ("table", material.resolved)
         if key not in self._uniform_cache:
-            self._uniform_cache[key] = _f4(scale_table(material.model, tuple(sorted(material.options.items()))))
+            self._uniform_cache[key] = _f4(scale_table(material.resolved))
         return self._uniform_cache[key]
 
     # -- drawing -------------------------------------------------------------------------------
@@ -387,11 +389,12 @@ class Renderer:
         """Per object: (object, program key, program, lobe uniforms, mesh key, mesh), every program compiled."""
         draws = []
         for index, obj in enumerate(scene.objects):
-            lobe_key, values = self._lobe_values(obj.material)
+            choice = obj.material.resolved
+            values = self._lobe_values(obj.material)
             sphere = isinstance(obj.shape, Sphere)
             convention = obj.exponent_map.convention if obj.mapped else None
             try:
-                prog = self._program(lobe_key, sphere, convention, scene.shading)
+                prog = self._program(choice, sphere, convention, scene.shading)
             except ValueError as exc:  # a model without in-shader coefficients on a mapped object
                 raise ValueError(f"scene {scene.name!r}: objects[{index}] {obj.name!r}: {exc}") from None
             if sphere:
@@ -399,7 +402,7 @@ class Renderer:
                 mesh = self._meshes[mesh_key][0] if mesh_key in self._meshes else sphere_proxy_mesh(obj.shape.center, obj.shape.radius, SPHERE_SUBDIVISIONS)
             else:
                 mesh_key, mesh = id(obj.shape), obj.shape
-            draws.append((obj, (lobe_key, sphere, convention, scene.shading), prog, values, mesh_key, mesh))
+            draws.append((obj, (choice.key, sphere, convention, scene.shading), prog, values, mesh_key, mesh))
         return draws
 
     def _clear_targets(self, scene: Scene, width: int, height: int) -> None:
@@ -436,8 +439,7 @@ class Renderer:
             prog["u_exponent_map"].value = 0
             if shading == "physical":
                 prog["u_scale_table"].write(self._scale_table(m))
-            _, resolved = resolve_model(m.model, m.options)  # with the model's defaults (power_k's k = 4)
-            for name, value in resolved.items():
+            for name, value in m.resolved.options.items():  # with the model's defaults (power_k's k = 4)
                 if f"u_option_{name}" in prog:
                     prog[f"u_option_{name}"].value = float(value)
         else:

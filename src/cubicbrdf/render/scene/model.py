@@ -39,7 +39,7 @@ import numpy as np
 
 from ..._checks import as_exponent, check_choice
 from ...geometry import COSINES
-from ...lobes import parse_model_name, resolve_model
+from ...lobes import ResolvedModel, parse_model_name, resolve_model
 from ..exponent_maps import ExponentMap, spherical_projection_uv
 from ..limits import MAX_LIGHT_INTENSITY
 from ..meshes import Mesh
@@ -166,6 +166,9 @@ class Material:
         Linear RGB :math:`C_d`, :math:`C_s`.
     options : dict
         Lobe options as for :func:`cubicbrdf.lobe` (``k``, ``form``).
+    resolved : ResolvedModel
+        ``model`` and ``options`` resolved once, when the material is made
+        (the model's defaults included): what the renderers shade with.
 
     Examples
     --------
@@ -184,10 +187,11 @@ class Material:
     diffuse_color: tuple[float, float, float] = (0.8, 0.8, 0.8)
     specular_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     options: Mapping[str, Any] = field(default_factory=dict)
+    resolved: ResolvedModel | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         name, named = parse_model_name(self.model, what="method")  # "combined:monomial" sets the form
-        model, _ = resolve_model(self.model, self.options)  # unknown options are errors, here already
+        model, resolved = resolve_model(self.model, self.options)  # unknown options are errors, here already
         options = {**dict(self.options), **named}
         n = as_exponent(self.n)
         if n.ndim:
@@ -201,6 +205,7 @@ class Material:
         set_(self, "diffuse_color", _colour(self.diffuse_color, "diffuse_color"))
         set_(self, "specular_color", _colour(self.specular_color, "specular_color"))
         set_(self, "options", options)
+        set_(self, "resolved", ResolvedModel(model, resolved))
 
     @property
     def label(self) -> str:
