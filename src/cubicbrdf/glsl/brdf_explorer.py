@@ -24,7 +24,7 @@ from importlib import resources
 from string import Template
 
 from .._checks import normalise_name
-from ..lobes import LOBE_METHODS, get_model
+from ..lobes import LOBE_METHODS, ResolvedModel, resolved_model
 from . import library_source, shader_lobe
 from .in_shader import from_n_call, from_n_library, from_n_options, from_n_source  # noqa: F401 - from_n_source re-exported
 
@@ -38,7 +38,12 @@ RESERVED_NAMES = frozenset(
 def brdf_explorer_models() -> tuple[str, ...]:
     """Models of the ``model="all"`` file, in the order of its ``model`` parameter: every registered
     model whose shader declares an in-shader ``from_n`` (BRDF Explorer has no host to compute coefficients)."""
-    return tuple(name for name, model in LOBE_METHODS.items() if model.shader().from_n)
+    return tuple(choice.name for choice in _explorer_choices())
+
+
+def _explorer_choices() -> list[ResolvedModel]:
+    """:func:`brdf_explorer_models`, each with its default options."""
+    return [ResolvedModel.of(model) for model in LOBE_METHODS.values() if model.shader().from_n]
 
 
 BRDF_EXPLORER_MODELS = brdf_explorer_models()
@@ -56,22 +61,23 @@ def brdf_file(model: str = "combined") -> str:
     >>> any(line.startswith("#") for line in text.splitlines())
     False
     """
-    methods = list(brdf_explorer_models()) if normalise_name(model, "model") == "all" else [get_model(model).name]
-    lobes = [shader_lobe(m) for m in methods]
-    calls = [from_n_call(m) for m in methods]
+    chosen = _explorer_choices() if normalise_name(model, "model") == "all" else [resolved_model(model, forms=False)]
+    methods = [choice.name for choice in chosen]
+    lobes = [shader_lobe(choice) for choice in chosen]
+    calls = [from_n_call(choice) for choice in chosen]
     params = ["float n 1 1000 100", "bool useApproximation 1", "color specColor 1 1 1"]
     if len(methods) > 1:
         params.insert(1, f"float model 0 {len(methods) - 1} {methods.index('combined')}")
-    for name, default in {o: d for m in methods for o, d in from_n_options(m).items()}.items():
+    for name, default in {o: d for choice in chosen for o, d in from_n_options(choice).items()}.items():
         params.insert(-1, f"float {name} 1 16 {default:g}")  # a free option of a model: a slider
     if len(methods) == 1:
         approx = f"{lobes[0].function}(x, {calls[0]})"
-        legend = f"// model: {methods[0]} ({get_model(methods[0]).label})"
+        legend = f"// model: {methods[0]} ({chosen[0].model.label})"
     else:
         approx = "0.0"
         for i in reversed(range(len(methods))):
             approx = f"(m == {i} ? {lobes[i].function}(x, {calls[i]}) : {approx})"
-        legend = "\n".join(f"// model {i}: {m} ({get_model(m).label})" for i, m in enumerate(methods))
+        legend = "\n".join(f"// model {i}: {c.name} ({c.model.label})" for i, c in enumerate(chosen))
     keys = [lobe.key for lobe in lobes]  # library_source adds the files combined.glsl calls
     selector = "\n    int m = int(model + 0.5);" if len(methods) > 1 else ""
     template = resources.files(__package__).joinpath("templates", "brdf_explorer.glsl.tmpl").read_text()

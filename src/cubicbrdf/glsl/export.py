@@ -33,7 +33,7 @@ from importlib import resources
 from string import Template
 
 from .._checks import check_choice, normalise_name
-from ..lobes import model_key, models_tagged, parse_model_name, resolve_model
+from ..lobes import ResolvedModel, model_key, models_tagged, parse_model_name, resolved_model
 from . import SHADER_LOBES, glsl_source, shader_lobe
 from .library import _TABLE_FIELDS, TABLE_N_MAX, _header, _keys, _library, table_source
 from .translate import to_dialect
@@ -101,13 +101,13 @@ def illumination_source(dialect: str = "glsl") -> str:
     return to_dialect(glsl_source("illumination"), dialect)
 
 
-def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str, str]:
+def _lobe_inputs(choice: ResolvedModel, dialect: str, exponent_map: str | None) -> dict[str, str]:
     """The template pieces that differ between coefficients from the host and n from a map per fragment."""
-    lobe = shader_lobe(model)
+    lobe = shader_lobe(choice)
     hlsl = dialect == "hlsl"
     if exponent_map is None:
         return {
-            "coefficients": f"Coefficients: set u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{model}\", n)"
+            "coefficients": f"Coefficients: set u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{choice.key}\", n)"
                             " on the host (float64 -> float).",
             "lobe_inputs": f"    {lobe.struct} u_lobe;" if hlsl else f"\nuniform {lobe.struct} u_lobe;",
             "lobe_setup": f"{lobe.struct} lobe = {lobe.load}(u_lobe);", "resources": "", "uv_input": "",
@@ -115,14 +115,12 @@ def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str
     from ..conventions import CONVENTION_FUNCTIONS
     from .in_shader import from_n_call, from_n_options
 
-    found, options = resolve_model(model)
-    spec = found.shaders[options.get("form", "")]
-    if not spec.from_n:
+    if not choice.shader.from_n:
         raise ValueError(f"an exponent map needs in-shader coefficients (from_n); model {lobe.key!r} has none")
     # the from_n call with each free option (power_k's k) as a uniform u_<option>
-    call = from_n_call(model, prefix="u_")
+    call = from_n_call(choice, prefix="u_")
     name = call.split("(")[0]
-    options = "".join(f"    float u_{a};\n" if hlsl else f"uniform float u_{a};\n" for a in from_n_options(model))
+    options = "".join(f"    float u_{a};\n" if hlsl else f"uniform float u_{a};\n" for a in from_n_options(choice))
     value = ("u_exponent_map.Sample(u_exponent_sampler, i.uv).r" if hlsl
              else "texture(u_exponent_map, v_uv).r")
     return {
@@ -138,17 +136,18 @@ def _lobe_inputs(model: str, dialect: str, exponent_map: str | None) -> dict[str
 
 
 def _fragment_shader(model: str, dialect: str, table: bool, cosine: str, exponent_map: str | None) -> str:
-    lobe = shader_lobe(model)
+    choice = resolved_model(model)
+    lobe = shader_lobe(choice)
     library = _library([lobe.key], dialect, table, forms=exponent_map is not None)
     template = resources.files(__package__).joinpath(
         "templates", "fragment.hlsl.tmpl" if dialect == "hlsl" else "fragment.glsl.tmpl"
     ).read_text()
     text = Template(template).substitute(
-        label=resolve_model(model)[0].label + (f", {model.partition(':')[2]} form" if ":" in model else ""),
+        label=choice.model.label + (f", {choice.form} form" if choice.key != choice.name else ""),
         cosine=cosine,
         phong="0.0 /* blinn: x = N.H */" if cosine == "blinn" else "1.0 /* phong: x = R.V */",
         library=library, illumination=illumination_source(dialect), function=lobe.function,
-        **_lobe_inputs(model, dialect, exponent_map),
+        **_lobe_inputs(choice, dialect, exponent_map),
     )
     if dialect == "glsl":
         return "#version 330 core\n" + text

@@ -38,7 +38,7 @@ from __future__ import annotations
 import json
 import re
 from .._checks import normalise_name
-from ..lobes import RECOMMENDED_METHOD, get_model, registry
+from ..lobes import RECOMMENDED_METHOD, ResolvedModel, registry, resolved_model
 from . import library_source, operation_counts
 from .in_shader import from_n_call, from_n_library, from_n_operation_counts, from_n_options
 from .translate import _code_only, _rename, _rename_two_argument_atan
@@ -167,14 +167,19 @@ def models_with_from_n(model: str = "all", what: str = "the JavaScript module") 
     >>> models_with_from_n("rational4")
     ['exact', 'rational4']
     """
-    with_from_n = [name for name, m in registry().items() if m.shader().from_n]
+    return [choice.name for choice in resolved_with_from_n(model, what)]
+
+
+def resolved_with_from_n(model: str, what: str = "the JavaScript module") -> list[ResolvedModel]:
+    """:func:`models_with_from_n`, each model resolved (its default form and options)."""
+    with_from_n = [ResolvedModel.of(m) for m in registry().values() if m.shader().from_n]
     if normalise_name(model, "model") == "all":
         return with_from_n
-    name = get_model(model).name
-    if name not in with_from_n:
+    name = resolved_model(model, forms=False).name
+    if name not in [choice.name for choice in with_from_n]:
         raise ValueError(f"model {name!r} has no in-shader from_n function, which {what} needs "
-                         "(models with one: " + ", ".join(with_from_n) + ")")
-    return [m for m in with_from_n if m == name or "reference" in registry()[m].tags]
+                         "(models with one: " + ", ".join(choice.name for choice in with_from_n) + ")")
+    return [choice for choice in with_from_n if choice.name == name or "reference" in choice.model.tags]
 
 
 def default_model(model: str = "all") -> str:
@@ -191,25 +196,30 @@ def default_model(model: str = "all") -> str:
     >>> default_model("rational4")
     'rational4'
     """
-    names = models_with_from_n(model)
-    chosen = RECOMMENDED_METHOD if normalise_name(model, "model") == "all" else get_model(model).name
-    return chosen if chosen in names else names[0]
+    return default_among(model, models_with_from_n(model))
 
 
-def _from_n_ops(name: str) -> dict[str, int] | None:
+def default_among(model: str, names: list[str]) -> str:
+    """:func:`default_model`, ``names`` the models of the module (:func:`models_with_from_n`)."""
+    if normalise_name(model, "model") == "all":
+        return RECOMMENDED_METHOD if RECOMMENDED_METHOD in names else names[0]
+    # names holds the model (a bare name, checked) and the reference
+    return next((name for name in names if normalise_name(name, "model") == normalise_name(model, "model")), names[0])
+
+
+def _from_n_ops(choice: ResolvedModel) -> dict[str, int] | None:
     """The counts of one call of the model's from_n (:func:`from_n_operation_counts`, computed from its GLSL);
     None where they cannot be counted (a from_n that is not straight-line code of the counted subset)."""
     try:
-        return from_n_operation_counts(name)
+        return from_n_operation_counts(choice)
     except ValueError:
         return None
 
 
-def _model_entry(name: str) -> str:
-    model = registry()[name]
-    spec = model.shader()
-    free = from_n_options(name)
-    call = from_n_call(name)  # cubicbrdf_power_k_from_n(n, k): free options are variables of their name
+def _model_entry(choice: ResolvedModel) -> str:
+    name, model, spec = choice.name, choice.model, choice.shader
+    free = from_n_options(choice)
+    call = from_n_call(choice)  # cubicbrdf_power_k_from_n(n, k): free options are variables of their name
     defaults = json.dumps(free)
     unpack = f"const {{{', '.join(free)}}} = " if free else ""
     check = f"checkExponent(n); {unpack}checkOptions({json.dumps(name)}, options, {defaults});"
@@ -225,8 +235,8 @@ def _model_entry(name: str) -> str:
         "fromN": json.dumps(spec.from_n),
         "struct": json.dumps(spec.struct),
         "fields": f"Object.freeze({json.dumps(list(spec.fields))})",
-        "ops": f"Object.freeze({json.dumps(operation_counts(name))})",
-        "fromNOps": f"Object.freeze({json.dumps(_from_n_ops(name))})" if _from_n_ops(name) else "null",
+        "ops": f"Object.freeze({json.dumps(operation_counts(choice))})",
+        "fromNOps": f"Object.freeze({json.dumps(_from_n_ops(choice))})" if _from_n_ops(choice) else "null",
         "coefficients": f"(n, options = {{}}) => {{ {check} return {call}; }}",
         "evaluate": f"(x, n, options = {{}}) => {{ {check} return {spec.function}(x, {call}); }}",
     }
@@ -306,13 +316,14 @@ def javascript_module(model: str = "all") -> str:
     >>> "export const MODELS" in src and "  exact: Object.freeze(" in src
     True
     """
-    names = models_with_from_n(model)
+    chosen = resolved_with_from_n(model)
+    names = [choice.name for choice in chosen]
     keys = list(names)  # the models' stable forms (their files carry the other forms too)
     library = library_source(keys)
-    from_n = from_n_library([from_n_call(name) for name in names])
+    from_n = from_n_library([from_n_call(choice) for choice in chosen])
     code, helpers = to_javascript(library + "\n" + from_n)
     helper_lines = "\n".join(_HELPERS[h][1] for h in helpers)
-    entries = ",\n".join(_model_entry(name) for name in names)
+    entries = ",\n".join(_model_entry(choice) for choice in chosen)
     return (
         f"// cubicbrdf lobe library (JavaScript ES module): {', '.join(names)}.\n"
         "// Romanyuk et al. 2023, doi:10.31649/1681-7893-2023-46-2-37-43, and peers.\n"
@@ -323,6 +334,6 @@ def javascript_module(model: str = "all") -> str:
         "/** The models, in registry order: label, options, operation counts, evaluate(x, n[, options]). */\n"
         f"export const MODELS = Object.freeze({{\n{entries},\n}});\n\n"
         "/** The model to use when none is chosen: the recommended one (or the one this module was made for). */\n"
-        f"export const DEFAULT_MODEL = {json.dumps(default_model(model))};\n"
+        f"export const DEFAULT_MODEL = {json.dumps(default_among(model, names))};\n"
     )
 

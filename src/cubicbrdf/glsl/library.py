@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..coefficients import cubic_stable_coefficients, tail_stable_coefficients
-from ..lobes import models_tagged, resolve_model
+from ..lobes import models_tagged, resolved_model
 from .._checks import normalise_name
 from . import SHADER_LOBES, glsl_source, library_source, shader_lobe, struct_piece
 from .translate import to_dialect
@@ -69,12 +69,8 @@ def _from_n_for(keys: list[str], forms: bool = False) -> str:
     with ``forms``: a mapped example shader of ``combined:monomial``), with what they call."""
     from .in_shader import from_n_call, from_n_library
 
-    def has_from_n(key: str) -> bool:
-        model, options = resolve_model(key)
-        return bool(model.shaders[options.get("form", "")].from_n)
-
-    methods = [key for key in keys if (forms or ":" not in key) and has_from_n(key)]
-    return from_n_library([from_n_call(m) for m in methods])
+    chosen = [resolved_model(key) for key in keys if forms or ":" not in key]
+    return from_n_library([from_n_call(choice) for choice in chosen if choice.shader.from_n])
 
 
 def _library(keys: list[str], dialect: str, table: bool, forms: bool = False) -> str:

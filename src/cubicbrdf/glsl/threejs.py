@@ -61,9 +61,9 @@ import json
 import re
 
 from ..conventions import CONVENTION_FUNCTIONS
-from ..lobes import registry
+from ..lobes import ResolvedModel
 from .in_shader import from_n_call, from_n_options
-from .javascript import default_model, models_with_from_n
+from .javascript import resolved_with_from_n, default_among
 from .library import library_export
 
 __all__ = ["THREE_RELEASE", "threejs_module"]
@@ -83,13 +83,12 @@ def _library(name: str) -> str:
     return library_export(name, "glsl-es").replace("precision highp float;\n", "")
 
 
-def _lobe_code(name: str) -> dict[str, str]:
+def _lobe_code(choice: ResolvedModel) -> dict[str, str]:
     """The model in three.js's shader: ``declare`` (its coefficients, a global, and ``float cubicbrdf_lobe(x, n)``,
     which D_BlinnPhong calls for every light) and ``assign`` (the coefficients from the fragment's exponent by
     the model's from_n, once per fragment, after three.js sets ``material.specularShininess``)."""
-    model = registry()[name]
-    spec = model.shader()
-    call = from_n_call(name, prefix="cubicbrdf_option_")  # free options (power_k's k): uniforms of these names
+    spec = choice.shader
+    call = from_n_call(choice, prefix="cubicbrdf_option_")  # free options (power_k's k): uniforms of these names
     call = re.sub(r"\(n\b", "(material.specularShininess", call, count=1)
     return {
         "declare": (f"{spec.struct} cubicbrdf_coefficients;  // from_n(material.specularShininess), per fragment\n"
@@ -419,15 +418,15 @@ def threejs_module(model: str = "all") -> str:
     >>> '"pow( dotNH, shininess )"' in src
     True
     """
-    names = models_with_from_n(model, "the three.js patch (coefficients computed in the shader)")
-    default = default_model(model)  # the recommended model, read in one place
-    models = {name: {"name": name, "label": registry()[name].label,
-                     "options": from_n_options(name)}
-              for name in names}
+    chosen = resolved_with_from_n(model, "the three.js patch (coefficients computed in the shader)")
+    names = [choice.name for choice in chosen]
+    default = default_among(model, names)  # the recommended model, read in one place (default_model)
+    models = {choice.name: {"name": choice.name, "label": choice.model.label, "options": from_n_options(choice)}
+              for choice in chosen}
     models_js = ",\n".join(f"  {name}: Object.freeze({{name: {json.dumps(name)}, label: {json.dumps(m['label'])}, "
                            f"options: Object.freeze({json.dumps(m['options'])})}})" for name, m in models.items())
     libraries = ",\n".join(f"  {name}: {json.dumps(_library(name))}" for name in names)
-    lobes = ",\n".join(f"  {name}: Object.freeze({json.dumps(_lobe_code(name))})" for name in names)
+    lobes = ",\n".join(f"  {c.name}: Object.freeze({json.dumps(_lobe_code(c))})" for c in chosen)
     conventions = json.dumps(CONVENTION_FUNCTIONS)  # shininess-map conventions: name -> conventions.glsl function
     return (
         f"// cubicbrdf three.js patch (ES module): MeshPhongMaterial's highlight by {', '.join(names)}.\n"

@@ -56,9 +56,9 @@ from __future__ import annotations
 import json
 
 from ..conventions import CONVENTION_FUNCTIONS
-from ..lobes import RECOMMENDED_METHOD, registry
+from ..lobes import RECOMMENDED_METHOD, ResolvedModel
 from .in_shader import from_n_call, from_n_options
-from .javascript import models_with_from_n
+from .javascript import resolved_with_from_n
 from .library import library_export
 from .threejs import SETTING_CHECKS, THREE_RELEASE
 from .wgsl import to_wgsl
@@ -78,16 +78,16 @@ EXPECTED_DIRECT = (
 """three.js 0.187.0's ``PhongLightingModel.prototype.direct``, whitespace collapsed: what the module reproduces."""
 
 
-def _wrappers(name: str) -> dict[str, dict[str, str]]:
+def _wrappers(choice: ResolvedModel) -> dict[str, dict[str, str]]:
     """The GLSL ES and WGSL functions that TSL calls (the WGSL translated from the GLSL):
 
     - ``coefficients``: ``CubicbrdfX cubicbrdf_three_<model>_coefficients(n[, options])``, the model's from_n;
     - ``lobe``: ``float cubicbrdf_three_<model>_lobe(x, c)``, the lobe at x with those coefficients;
     - ``evaluate``: ``float cubicbrdf_three_<model>(x, n[, options])``, both in one call (:func:`lobeNode`).
     """
-    spec = registry()[name].shader()
-    options = [f"float {p}" for p in from_n_options(name)]
-    call = from_n_call(name)
+    name, spec = choice.name, choice.shader
+    options = [f"float {p}" for p in from_n_options(choice)]
+    call = from_n_call(choice)
     glsl = {
         "coefficients": f"{spec.struct} cubicbrdf_three_{name}_coefficients({', '.join(['float n', *options])}) {{\n"
                         f"    return {call};\n}}",
@@ -372,16 +372,17 @@ def threejs_webgpu_module(model: str = "all") -> str:
     >>> "export function patchPhongNodeMaterial(material, settings = {})" in src
     True
     """
-    names = models_with_from_n(model, "the three.js WebGPU module (coefficients computed in the shader)")
+    chosen = resolved_with_from_n(model, "the three.js WebGPU module (coefficients computed in the shader)")
+    names = [choice.name for choice in chosen]
     default = RECOMMENDED_METHOD if RECOMMENDED_METHOD in names else names[-1]
     models_js = ",\n".join(
-        f"  {name}: Object.freeze({{name: {json.dumps(name)}, label: {json.dumps(registry()[name].label)}, "
-        f"options: Object.freeze({json.dumps(from_n_options(name))})}})" for name in names)
+        f"  {c.name}: Object.freeze({{name: {json.dumps(c.name)}, label: {json.dumps(c.model.label)}, "
+        f"options: Object.freeze({json.dumps(from_n_options(c))})}})" for c in chosen)
     libraries = ",\n".join(
         f"  {name}: Object.freeze({{wgsl: {json.dumps(wgsl_library_export(name))}, "
         f"glsl: {json.dumps(library_export(name, 'glsl-es').replace('precision highp float;' + chr(10), ''))}}})"
         for name in names)
-    wrappers = ",\n".join(f"  {name}: Object.freeze({json.dumps(_wrappers(name))})" for name in names)
+    wrappers = ",\n".join(f"  {c.name}: Object.freeze({json.dumps(_wrappers(c))})" for c in chosen)
     conventions = ",\n".join(f"  {c}: Object.freeze({json.dumps(w)})" for c, w in _convention_wrappers().items())
     return (
         f"// cubicbrdf for three.js's WebGPURenderer (ES module): MeshPhongNodeMaterial's highlight by {', '.join(names)}.\n"

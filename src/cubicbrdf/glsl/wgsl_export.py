@@ -21,7 +21,7 @@ from __future__ import annotations
 from importlib import resources
 from string import Template
 
-from ..lobes import get_model
+from ..lobes import ResolvedModel, resolved_model
 from . import glsl_source, library_source, shader_lobe
 from .library import _from_n_for, _header, _keys
 from .wgsl import to_wgsl
@@ -67,11 +67,11 @@ def wgsl_library_export(model: str) -> str:
     return _header("wgsl", keys) + wgsl_library(keys) + "\n"
 
 
-def _lobe_inputs(model: str, exponent_map: str | None) -> dict[str, str]:
-    lobe = shader_lobe(model)
+def _lobe_inputs(choice: ResolvedModel, exponent_map: str | None) -> dict[str, str]:
+    lobe = shader_lobe(choice)
     if exponent_map is None:
         return {
-            "coefficients": f"Coefficients: fill u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{get_model(model).name}\", n)"
+            "coefficients": f"Coefficients: fill u_lobe from\n// cubicbrdf.glsl.shader_uniforms(\"{choice.name}\", n)"
                             " on the host (float64 -> f32).",
             "lobe_inputs": f"@group(0) @binding(1) var<uniform> u_lobe: {lobe.struct};",
             "lobe_setup": f"let lobe = {lobe.load}(u_lobe);",
@@ -79,11 +79,11 @@ def _lobe_inputs(model: str, exponent_map: str | None) -> dict[str, str]:
     from ..conventions import CONVENTION_FUNCTIONS
     from .in_shader import from_n_call, from_n_options
 
-    if not get_model(model).shader().from_n:
+    if not choice.shader.from_n:
         raise ValueError(f"an exponent map needs in-shader coefficients (from_n); model {lobe.key!r} has none")
-    call = from_n_call(model, prefix="u_")  # free options (power_k's k) as uniforms u_<option>
+    call = from_n_call(choice, prefix="u_")  # free options (power_k's k) as uniforms u_<option>
     options = "".join(f"\n@group(0) @binding({3 + i}) var<uniform> u_{a}: f32;"
-                      for i, a in enumerate(from_n_options(model)))
+                      for i, a in enumerate(from_n_options(choice)))
     return {
         "coefficients": f"n per fragment: the red channel of u_exponent_map is r of the\n"
                         f"// '{exponent_map}' convention (cubicbrdf.exponent_from_roughness), sampled bilinearly;\n"
@@ -118,11 +118,12 @@ def wgsl_shader(model: str, cosine: str = "blinn", exponent_map: str | None = No
     >>> "@fragment\\nfn fs_main(v: Varyings) -> @location(0) vec4f {" in src
     True
     """
-    lobe = shader_lobe(model)
+    choice = resolved_model(model, forms=False)
+    lobe = shader_lobe(choice)
     template = resources.files(__package__).joinpath("templates", "shader.wgsl.tmpl").read_text()
     return Template(template).substitute(
-        label=get_model(model).label, cosine=cosine,
+        label=choice.model.label, cosine=cosine,
         phong="0.0 /* blinn: x = N.H */" if cosine == "blinn" else "1.0 /* phong: x = R.V */",
         library=wgsl_library([lobe.key]), illumination=to_wgsl(glsl_source("illumination")), function=lobe.function,
-        **_lobe_inputs(model, exponent_map),
+        **_lobe_inputs(choice, exponent_map),
     )

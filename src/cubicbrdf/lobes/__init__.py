@@ -276,6 +276,17 @@ class ResolvedModel:
         """Its options as a new dict, to pass on as keywords."""
         return dict(self.options)
 
+    @classmethod
+    def of(cls, model: LobeModel, options: Mapping[str, Any] | None = None) -> ResolvedModel:
+        """A registered model (not a name: nothing to look up) with ``options`` checked, its defaults by default.
+
+        Examples
+        --------
+        >>> ResolvedModel.of(LOBE_METHODS["power_k"]).kwargs
+        {'k': 4.0}
+        """
+        return cls(model, model.resolve_options(options or {}))
+
     def __repr__(self) -> str:
         return f"ResolvedModel({self.key!r}, {dict(self.options)!r})"
 
@@ -291,11 +302,13 @@ class ResolvedModel:
         return hash(self._identity())
 
 
-def resolved_model(method: Any, options: Mapping[str, Any] | None = None, *, what: str = "method") -> ResolvedModel:
+def resolved_model(method: Any, options: Mapping[str, Any] | None = None, *, what: str = "method",
+                   forms: bool = True) -> ResolvedModel:
     """A method name (``MODEL`` or ``MODEL:FORM``) and its options, resolved: a :class:`ResolvedModel`.
 
     A :class:`ResolvedModel` is returned as it is (it may not come with options).
-    ``what`` names the argument in errors.
+    ``what`` names the argument in errors; ``forms=False`` takes a bare model name only
+    (``MODEL``, as :func:`get_model`: ``"combined:monomial"`` is an unknown name).
 
     Examples
     --------
@@ -307,6 +320,8 @@ def resolved_model(method: Any, options: Mapping[str, Any] | None = None, *, wha
             raise TypeError(f"options {dict(options)!r} go with a method name; a resolved model "
                             f"{method.key!r} has its own")
         return method
+    if not forms:
+        check_choice(method, LOBE_METHODS, what=what)
     return ResolvedModel(*resolve_model(method, options, what=what))
 
 
