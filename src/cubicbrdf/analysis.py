@@ -62,7 +62,7 @@ import numpy as np
 
 from ._checks import as_cosine, as_exponent, check_choice
 from .coefficients import split_gap, split_point
-from .lobes import LOBE_METHODS, model_key, models_tagged, parse_model_name, resolve_model
+from .lobes import LOBE_METHODS, ResolvedModel, model_key, models_tagged, resolved_model
 
 __all__ = [
     "EPICENTRE_MODELS",
@@ -101,10 +101,11 @@ WHOLE_LOBE_MODELS = models_tagged("whole_lobe")
 
 def _float16_models() -> tuple[str, ...]:
     out = []
-    for name in models_tagged("float16"):
-        out.append(name)
-        if "float16_monomial" in LOBE_METHODS[name].tags:
-            out.append(model_key(name, {"form": "monomial"}))
+    for name, model in LOBE_METHODS.items():  # in registration order, as models_tagged
+        if "float16" in model.tags:
+            out.append(name)
+            if "float16_monomial" in model.tags:
+                out.append(model_key(name, {"form": "monomial"}))
     return tuple(out)
 
 
@@ -289,7 +290,7 @@ def _maximise(objective: Objective, points: np.ndarray, n: np.ndarray, grid: Gri
 
 
 # ----------------------------------------------------------------------------- models and errors
-def _evaluator(model: str, derivative: bool = False,
+def _evaluator(model: ResolvedModel, derivative: bool = False,
                clamp: bool = True) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """The model's numpy evaluator (its :class:`~cubicbrdf.lobes.LobeModel` ``value``), options bound.
 
@@ -299,23 +300,24 @@ def _evaluator(model: str, derivative: bool = False,
     ``clamp=False`` skips the clamp of x to [0, 1] (to show what the formula
     gives beyond 90 degrees).
     """
-    spec, options = resolve_model(model)
-    func = spec.derivative if derivative else spec.value
+    options = model.options
+    func = model.model.derivative if derivative else model.model.value
     if not clamp:
         return lambda x, n: func(np.asarray(x, dtype=np.float64), as_exponent(n), **options)
     return lambda x, n: func(as_cosine(x), as_exponent(n), **options)
 
 
-def _check_models(models: Sequence[str] | None, default: str) -> tuple[str, ...]:
-    """Model names in their one spelling (``MODEL`` or ``MODEL:FORM``); None: the registry's models for ``default``."""
+def _check_models(models: Sequence[str] | None, default: str) -> tuple[ResolvedModel, ...]:
+    """The models named (``MODEL`` or ``MODEL:FORM``, or resolved), resolved; None: the registry's models for
+    ``default``. Their ``key`` is their one spelling, the key of the results."""
     if models is None:  # read when called: models registered after import take part
-        return _float16_models() if default == "float16" else models_tagged(default)
-    if isinstance(models, str):
+        models = _float16_models() if default == "float16" else models_tagged(default)
+    elif isinstance(models, str):
         raise TypeError(f"models must be a sequence of model names, got the string {models!r}")
-    return tuple(model_key(*parse_model_name(name)) for name in models)
+    return tuple(resolved_model(name, what="model") for name in models)
 
 
-_exact = _evaluator("exact")
+_exact = _evaluator(resolved_model("exact"))
 
 
 def _relative(f: np.ndarray, ref: np.ndarray) -> np.ndarray:
@@ -325,12 +327,12 @@ def _relative(f: np.ndarray, ref: np.ndarray) -> np.ndarray:
     return np.where(ref > 0, rel, np.where(f == ref, 0.0, np.where(np.isnan(f) | np.isnan(ref), np.nan, np.inf)))
 
 
-def _abs_error(model: str) -> Objective:
+def _abs_error(model: ResolvedModel) -> Objective:
     f = _evaluator(model)
     return lambda x, n: np.abs(f(x, n) - _exact(x, n))
 
 
-def _rel_error(model: str) -> Objective:
+def _rel_error(model: ResolvedModel) -> Objective:
     f = _evaluator(model)
     return lambda x, n: _relative(f(x, n), _exact(x, n))
 
@@ -433,8 +435,8 @@ def epicentre_errors(n: Any, models: Sequence[str] | None = None,
     n, models = _check_n(n), _check_models(models, "epicentre")
     domain = _epicentre_domain(grid)
     return {
-        m: {"abs": _curve(m, "abs", n, _abs_error(m), domain, grid),
-            "rel": _curve(m, "rel", n, _rel_error(m), domain, grid)}
+        m.key: {"abs": _curve(m.key, "abs", n, _abs_error(m), domain, grid),
+                "rel": _curve(m.key, "rel", n, _rel_error(m), domain, grid)}
         for m in models
     }
 
@@ -469,7 +471,7 @@ def _lobe_band(lo: float, hi: float, grid: Grid) -> Callable[[np.ndarray], np.nd
     return lambda n: _uniform(np.exp(math.log(lo) / n), np.exp(math.log(hi) / n), grid.points)
 
 
-def _level_crossing(model: str, level: float, n: np.ndarray, steps: int = 64) -> np.ndarray:
+def _level_crossing(model: ResolvedModel, level: float, n: np.ndarray, steps: int = 64) -> np.ndarray:
     """The x in [0, 1] where the (increasing) model reaches ``level``; 0 if it starts above."""
     f = _evaluator(model)
     a, b = np.zeros_like(n), np.ones_like(n)
@@ -480,7 +482,7 @@ def _level_crossing(model: str, level: float, n: np.ndarray, steps: int = 64) ->
     return np.where(f(np.zeros_like(n), n) >= level, 0.0, b)
 
 
-def _model_band(model: str, lo: float, hi: float, grid: Grid) -> Callable[[np.ndarray], np.ndarray]:
+def _model_band(model: ResolvedModel, lo: float, hi: float, grid: Grid) -> Callable[[np.ndarray], np.ndarray]:
     def domain(n: np.ndarray) -> np.ndarray:
         a, b = _level_crossing(model, lo, n), _level_crossing(model, hi, n)
         a = np.where(a < b, a, np.nan)  # empty band: no point at all
@@ -542,10 +544,10 @@ def tail_band_errors(n: Any, bands: Sequence[tuple[float, float]] = TAIL_BANDS,
         on_lobe = _lobe_band(lo, hi, grid)
         out.append(TailBand(
             lo, hi,
-            on_lobe={m: _curve(m, "rel", n, _rel_error(m), on_lobe, grid) for m in models},
-            on_model={m: _curve(m, "rel", n, _rel_error(m), _model_band(m, lo, hi, grid), grid)
+            on_lobe={m.key: _curve(m.key, "rel", n, _rel_error(m), on_lobe, grid) for m in models},
+            on_model={m.key: _curve(m.key, "rel", n, _rel_error(m), _model_band(m, lo, hi, grid), grid)
                       for m in models},
-            absolute={m: _curve(m, "abs", n, _abs_error(m), on_lobe, grid) for m in models},
+            absolute={m.key: _curve(m.key, "abs", n, _abs_error(m), on_lobe, grid) for m in models},
         ))
     return tuple(out)
 
@@ -593,7 +595,7 @@ def whole_lobe_errors(n: Any, models: Sequence[str] | None = None,
     """
     n, models = _check_n(n), _check_models(models, "whole_lobe")
     domain = _whole_lobe_domain(grid)
-    return {m: _curve(m, "abs", n, _abs_error(m), domain, grid) for m in models}
+    return {m.key: _curve(m.key, "abs", n, _abs_error(m), domain, grid) for m in models}
 
 
 # ----------------------------------------------------------------------------- float16
@@ -602,7 +604,7 @@ def _float16_cosines() -> np.ndarray:
     return np.arange(0, 0x3C01, dtype=np.uint16).view(np.float16)
 
 
-def _float16_block(model: str, n: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+def _float16_block(model: ResolvedModel, n: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
     """Per-n maximum float16 errors, with where: arithmetic only, and with the cosine rounded too.
 
     The second error compares f16(v) with :math:`x^n` over the whole rounding
@@ -626,13 +628,14 @@ def _float16_block(model: str, n: np.ndarray) -> tuple[tuple[np.ndarray, np.ndar
     return (_rows(arithmetic, i), v64[i]), (_rows(rounded, j), _rows(np.broadcast_to(rounded_x, rounded.shape), j))
 
 
-def _float16_curves(n: np.ndarray, models: tuple[str, ...]) -> tuple[dict[str, ErrorCurve], dict[str, ErrorCurve]]:
+def _float16_curves(n: np.ndarray,
+                    models: tuple[ResolvedModel, ...]) -> tuple[dict[str, ErrorCurve], dict[str, ErrorCurve]]:
     arithmetic: dict[str, ErrorCurve] = {}
     rounded: dict[str, ErrorCurve] = {}
     for m in models:
         parts = [_float16_block(m, n[i:i + _BLOCK]) for i in range(0, n.size, _BLOCK)]
         for which, target in enumerate((arithmetic, rounded)):
-            target[m] = ErrorCurve(m, "abs", n, np.concatenate([p[which][0] for p in parts]),
+            target[m.key] = ErrorCurve(m.key, "abs", n, np.concatenate([p[which][0] for p in parts]),
                                    np.concatenate([p[which][1] for p in parts]))
     return arithmetic, rounded
 
@@ -764,8 +767,9 @@ def cubic_outside_epicentre(n: Any, grid: Grid = Grid()) -> CubicOutside:
         # x in [-1, -tiny]: x = 0 itself (f = 0) would hide the sign just below it.
         return _uniform(-np.ones_like(block), np.full_like(block, -1e-9), grid.points)
 
-    value, derivative = _evaluator("cubic"), _evaluator("cubic", derivative=True)
-    unclamped = _evaluator("cubic", clamp=False)
+    cubic = resolved_model("cubic")
+    value, derivative = _evaluator(cubic), _evaluator(cubic, derivative=True)
+    unclamped = _evaluator(cubic, clamp=False)
     low = run(lambda x, m: -value(x, m))
     high = run(value)
     slope = run(lambda x, m: -derivative(x, m))
@@ -888,7 +892,7 @@ def analyze(n_min: Any = 1, n_max: Any = 256, n_log: Any = None, grid: Grid = Gr
     if not isinstance(grid, Grid):
         raise TypeError(f"grid must be a Grid, got {grid!r} ({type(grid).__name__})")
     n = exponents(n_min, n_max, n_log)
-    float16, float16_input = _float16_curves(n, _float16_models())
+    float16, float16_input = _float16_curves(n, _check_models(None, "float16"))
     return AccuracyReport(
         n=n,
         integer_n=n_log is None,

@@ -315,22 +315,46 @@ def _check_physical_exponents(scene, args: argparse.Namespace) -> None:
 
 def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models, width: int, height: int,
                  frames: int | None, output: Path, float_out: Path | None, metrics_path: Path | None) -> int:
-    from ..render.model_comparison import compare_models, scene_for_model, turntable
-    from ..render.gl import time_frames
-    from ..render.model_comparison import model_label as _label
-    from ..render.limits import check_render_exponents
-    from ..render.scene import check_size
-    from ..render.tonemap import TONEMAPS
-
-    # every output path is checked (and a temporary file held beside it) before anything is loaded
-    output_target = out.reserve(output, "-o")
-
+    """Check, render, write (all outputs together) and report: the ``render`` command once its arguments are read."""
     # what to render: the listed models (or the scene's own materials), plus exact when compared
     shown: list[tuple[str | None, dict[str, Any]]] = models if models is not None else [(None, {})]
     grid = len(shown) > 1
     want_metrics = grid or metrics_path is not None or main_job
     # exact is the reference: rendered too (first) when there is anything to compare
     rendered = len(shown) + (1 if want_metrics and ("exact", {}) not in shown else 0)
+    # every output path is checked (and a temporary file held beside it) before anything is loaded
+    targets = _reserve_outputs(out, shown, output, float_out, metrics_path)
+    scene, tonemap, exposure = _prepared_scene(args, shown)
+    _check_frame_size(args, width, height, rendered, grid, frames)
+
+    backend = _open_backend(args.backend, scene, args.samples, spp=args.spp or 64, integrator=args.integrator or "direct",
+                            variant=args.mitsuba_variant or "llvm_ad_rgb")
+    options = dict(backend=backend, width=width, height=height, n=args.n, tonemap=tonemap, exposure=exposure)
+    try:
+        if frames is None:
+            result, bench = _write_still(out, args, targets, scene, shown, want_metrics, options)
+            times, metrics = result.render_ms, result.metrics
+        else:
+            result, bench = _write_turntable(out, args, targets[0], output, scene, shown, frames, options), None
+            times, metrics = result.render_ms, {}
+    finally:
+        backend.close()
+    written = out.commit()  # all outputs together, or none
+
+    for path in written:
+        print(f"wrote {path.resolve()}")
+    _report(args, backend, scene, shown, width, height, frames, times, bench)
+    if metrics:
+        _report_metrics(result, metrics, tonemap, exposure)
+    return 0
+
+
+def _reserve_outputs(out: Outputs, shown: list, output: Path, float_out: Path | None,
+                     metrics_path: Path | None) -> tuple[Any, list[tuple[Path, str]], Any]:
+    """The image's, the float images' (each with its model's label) and the metrics' reserved targets."""
+    from ..render.model_comparison import model_label as _label
+
+    output_target = out.reserve(output, "-o")
     float_targets: list[tuple[Path, str]] = []
     if float_out is not None:
         names = [(float_out, _label(*shown[0]))] if len(shown) == 1 else [
@@ -338,6 +362,14 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
             for s in shown]
         float_targets = [(out.reserve(path, "--float-out"), label) for path, label in names]
     metrics_target = out.reserve(metrics_path, "--metrics") if metrics_path is not None else None
+    return output_target, float_targets, metrics_target
+
+
+def _prepared_scene(args: argparse.Namespace, shown: list) -> tuple[Any, str, float]:
+    """The scene in its shading, its exponents checked for every model shown, and the tone map and exposure."""
+    from ..render.limits import check_render_exponents
+    from ..render.model_comparison import scene_for_model
+    from ..render.tonemap import TONEMAPS
 
     scene = _load_scene_with_progress(args.scene if args.scene is not None else "default")
     shading = args.shading or ("physical" if args.backend == "mitsuba" else scene.shading)  # Mitsuba: physical
@@ -354,7 +386,14 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     exposure = args.exposure if args.exposure is not None else scene.exposure
     if tonemap not in TONEMAPS:  # pragma: no cover - argparse choices
         raise UsageError(f"cubicbrdf render: unknown --tonemap {tonemap!r}")
-    # refuse sizes that do not fit before anything is allocated
+    return scene, tonemap, exposure
+
+
+def _check_frame_size(args: argparse.Namespace, width: int, height: int, rendered: int, grid: bool,
+                      frames: int | None) -> None:
+    """Refuse sizes that do not fit before anything is allocated."""
+    from ..render.scene import check_size
+
     cols = rendered if grid else 1
     grid_bytes = (2 * cols * width * (height + 40) * 3) if grid else width * height * 3
     try:
@@ -364,41 +403,53 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     except ValueError as exc:
         raise UsageError(f"cubicbrdf render: --size {args.size}: {exc}") from None
 
-    backend = _open_backend(args.backend, scene, args.samples, spp=args.spp or 64, integrator=args.integrator or "direct",
-                            variant=args.mitsuba_variant or "llvm_ad_rgb")
-    options = dict(backend=backend, width=width, height=height, n=args.n, tonemap=tonemap, exposure=exposure)
-    try:
-        if frames is None:
-            result = compare_models(scene, shown, reference=want_metrics, **options)
-            times, metrics = result.render_ms, result.metrics
-            bench = None
-            if args.benchmark:
-                bench = time_frames(backend, scene_for_model(scene, shown[0], args.n), width, height, args.benchmark)
-                bench["cold_ms"] = times[_label(*shown[0])]  # its first render above: compiles, uploads
-            out.write(output_target, _png_writer(result.image))
-            for path, label in float_targets:
-                out.write(path, _float_writer(path, result.linear[label]))
-            if metrics_target is not None:
-                doc = result.to_json()
-                if bench is not None:
-                    doc["benchmark"] = bench
-                out.write(metrics_target, _json_writer(doc))
-        else:
-            Console = require("rich.console", extra="render", feature="progress bars").Console
-            Progress = require("rich.progress", extra="render", feature="progress bars").Progress
 
-            with Progress(console=Console(stderr=True), transient=False) as bar:
-                task = bar.add_task(f"turntable, {frames} frames", total=frames)
-                images, last = turntable(scene, shown, frames, progress=lambda done, total: bar.update(task, completed=done),
-                                         **options)
-            times, metrics = last.render_ms, {}
-            out.write(output_target, _animation_writer(output, images, args.fps))
-    finally:
-        backend.close()
-    written = out.commit()  # all outputs together, or none
+def _write_still(out: Outputs, args: argparse.Namespace, targets: tuple, scene, shown: list, want_metrics: bool,
+                 options: dict[str, Any]) -> tuple[Any, dict[str, Any] | None]:
+    """Render the still comparison (and time it with ``--benchmark``) and write its outputs: (result, timing)."""
+    from ..render.gl import time_frames
+    from ..render.model_comparison import compare_models, scene_for_model
+    from ..render.model_comparison import model_label as _label
 
-    for path in written:
-        print(f"wrote {path.resolve()}")
+    output_target, float_targets, metrics_target = targets
+    result = compare_models(scene, shown, reference=want_metrics, **options)
+    bench = None
+    if args.benchmark:
+        bench = time_frames(options["backend"], scene_for_model(scene, shown[0], args.n), options["width"],
+                            options["height"], args.benchmark)
+        bench["cold_ms"] = result.render_ms[_label(*shown[0])]  # its first render above: compiles, uploads
+    out.write(output_target, _png_writer(result.image))
+    for path, label in float_targets:
+        out.write(path, _float_writer(path, result.linear[label]))
+    if metrics_target is not None:
+        doc = result.to_json()
+        if bench is not None:
+            doc["benchmark"] = bench
+        out.write(metrics_target, _json_writer(doc))
+    return result, bench
+
+
+def _write_turntable(out: Outputs, args: argparse.Namespace, output_target: Any, output: Path, scene, shown: list,
+                     frames: int, options: dict[str, Any]) -> Any:
+    """Render the turntable with a progress bar and write the animation; the last frame's comparison."""
+    from ..render.model_comparison import turntable
+
+    Console = require("rich.console", extra="render", feature="progress bars").Console
+    Progress = require("rich.progress", extra="render", feature="progress bars").Progress
+
+    with Progress(console=Console(stderr=True), transient=False) as bar:
+        task = bar.add_task(f"turntable, {frames} frames", total=frames)
+        images, last = turntable(scene, shown, frames, progress=lambda done, total: bar.update(task, completed=done),
+                                 **options)
+    out.write(output_target, _animation_writer(output, images, args.fps))
+    return last
+
+
+def _report(args: argparse.Namespace, backend, scene, shown: list, width: int, height: int, frames: int | None,
+            times: dict[str, float], bench: dict[str, Any] | None) -> None:
+    """Print the backend, the render times and the ``--benchmark`` timing."""
+    from ..render.model_comparison import model_label as _label
+
     timing = ", ".join(f"{label} {ms:.0f} ms" for label, ms in times.items())
     sampling = {"gl": f"{backend.samples}x MSAA", "mitsuba": f"{backend.samples} samples a pixel"}.get(backend.kind,
                                                                                                        "1 ray a pixel")
@@ -408,17 +459,19 @@ def _render_into(out: Outputs, args: argparse.Namespace, main_job: bool, models,
     if frames is None and args.benchmark:
         print(f"benchmark ({_label(*shown[0])}, {args.benchmark} more frames): cold first frame {bench['cold_ms']:.1f} ms, "
               f"then median {bench['median_ms']:.1f} ms, min {bench['min_ms']:.1f} ms a frame including read-back")
-    if metrics:
-        print(f"against exact (tone map {tonemap}, exposure {exposure:g}):")
-        print(_metrics_table(metrics))
-        mapped = [o for o in result.objects if o["exponent_map"] is not None]
-        if mapped:
-            for o in mapped:
-                m = o["exponent_map"]
-                print(f"exponent map on {o['name']!r}: {m['source']}, convention {m['convention']}, "
-                      f"n {m['n_range'][0]:.4g} to {m['n_range'][1]:.4g}, {o['pixels']} pixels")
-            print(_mapped_table(metrics))
-    return 0
+
+
+def _report_metrics(result, metrics: dict[str, dict[str, Any]], tonemap: str, exposure: float) -> None:
+    """Print the metrics against exact, and those on the pixels of mapped objects."""
+    print(f"against exact (tone map {tonemap}, exposure {exposure:g}):")
+    print(_metrics_table(metrics))
+    mapped = [o for o in result.objects if o["exponent_map"] is not None]
+    if mapped:
+        for o in mapped:
+            m = o["exponent_map"]
+            print(f"exponent map on {o['name']!r}: {m['source']}, convention {m['convention']}, "
+                  f"n {m['n_range'][0]:.4g} to {m['n_range'][1]:.4g}, {o['pixels']} pixels")
+        print(_mapped_table(metrics))
 
 
 def _mapped_table(metrics: dict[str, dict[str, Any]]) -> str:
