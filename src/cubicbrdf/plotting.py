@@ -46,7 +46,7 @@ from .analysis import PAPER_EPICENTRE_BOUND, PAPER_TAIL_BOUNDS, AccuracyReport
 from .coefficients import split_point
 from collections.abc import Mapping
 
-from .lobes import LOBE_METHODS, lobe, models_tagged, parse_model_name, variants
+from .lobes import ResolvedModel, lobe, models_tagged, resolved_model, variants
 from ._optional import require
 
 require("matplotlib", extra="plots", feature="cubicbrdf.plotting")  # one clear error, not a bare ModuleNotFoundError
@@ -75,8 +75,8 @@ class _Colours(Mapping):
     """Model (``MODEL`` or ``MODEL:FORM``) -> its colour, read from the registry (:attr:`LobeModel.colours`)."""
 
     def __getitem__(self, key: str) -> str:
-        name, options = _parse(key)
-        return LOBE_METHODS[name].colour(options.get("form", ""))
+        choice = _parse(key)
+        return choice.model.colour(_named_form(choice))
 
     def __iter__(self):
         return iter(variants())
@@ -85,11 +85,16 @@ class _Colours(Mapping):
         return len(variants())
 
 
-def _parse(key: str) -> tuple[str, dict]:
+def _parse(key: str) -> ResolvedModel:
     try:
-        return parse_model_name(key)
+        return resolved_model(key, what="model")
     except (ValueError, TypeError):
         raise KeyError(key) from None
+
+
+def _named_form(choice: ResolvedModel) -> str:
+    """The form the model's spelling names: ``""`` for the bare name (the stable form, or none)."""
+    return "" if choice.key == choice.name else choice.form
 
 
 COLOURS: Mapping[str, str] = _Colours()
@@ -109,9 +114,9 @@ def _emphasised() -> set[str]:
 
 
 def _label(model: str) -> str:
-    name, options = parse_model_name(model)
-    form = options.get("form", "stable")
-    return LOBE_METHODS[name].label + ("" if form == "stable" else f", paper's {form} form")
+    choice = resolved_model(model, what="model")
+    form = _named_form(choice)
+    return choice.model.label + (f", paper's {form} form" if form else "")
 
 
 def _figure(ncols: int = 1, nrows: int = 1, size: tuple[float, float] = (7.0, 4.4)) -> tuple[Figure, Any]:

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 from .._checks import check_positive_int
-from ..lobes import LOBE_METHODS, get_model
+from ..lobes import LOBE_METHODS, LobeModel, get_model
 
 __all__ = ["BenchConfig"]
 
@@ -32,6 +34,8 @@ class BenchConfig:
         Light counts of the scene benchmark.
     methods : tuple of str
         Lobe methods to measure (all by default).
+    models : mapping
+        Each method's :class:`~cubicbrdf.lobes.LobeModel`, looked up once when the configuration is made.
     """
 
     size: int = 2**22
@@ -42,13 +46,14 @@ class BenchConfig:
     frame_size: tuple[int, int] = (1920, 1080)
     frame_lights: tuple[int, ...] = (1, 16, 64)
     methods: tuple[str, ...] = field(default_factory=lambda: tuple(LOBE_METHODS))
+    models: Mapping[str, LobeModel] | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         check_positive_int(self.size, "size", minimum=1, maximum=2**28)
         check_positive_int(self.reps, "reps", minimum=1, maximum=1000)
         check_positive_int(self.gl_lights, "gl_lights", minimum=1, maximum=256)
-        for method in self.methods:
-            get_model(method)  # an unknown name fails here, not midway through a long run
+        # an unknown name fails here, not midway through a long run
+        object.__setattr__(self, "models", MappingProxyType({method: get_model(method) for method in self.methods}))
 
     @classmethod
     def quick(cls, size: int | None = None) -> BenchConfig:

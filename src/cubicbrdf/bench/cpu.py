@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import kernels
-from ..lobes import LOBE_METHODS, lobe
+from ..lobes import lobe
 from .config import BenchConfig
 from .timing import median_time
 
@@ -43,7 +43,7 @@ def bench_cpu(x: np.ndarray, config: BenchConfig) -> dict[str, Any]:
     for method in config.methods:
         # partial binds this model now (a lambda would read the loop variable when called)
         row = {"numpy": size / median_time(partial(lobe, x, n, method, backend="numpy"), config.reps)}
-        if kernels.available() and LOBE_METHODS[method].kernel is not None:
+        if kernels.available() and config.models[method].kernel is not None:
             row["numba"] = size / median_time(partial(lobe, x, n, method, backend="numba"), config.reps)
             with kernels.threads(1):
                 row["numba_1thread"] = size / median_time(partial(lobe, x, n, method, backend="numba"), config.reps)

@@ -37,15 +37,16 @@ Public objects: :class:`GPUBenchConfig`, :func:`bench_gpu`, :func:`gpu_unavailab
 from __future__ import annotations
 
 import subprocess
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from .._checks import check_positive_int
 from ..glsl import operation_counts, shader_uniforms
-from ..lobes import LOBE_METHODS, get_model, lobe
+from ..lobes import LOBE_METHODS, LobeModel, get_model, lobe
 from .cuda_kernels import REFERENCES, kernel_id, kernel_source
 
 __all__ = ["NVRTC_OPTIONS", "GPUBenchConfig", "bench_gpu", "gpu_unavailable_reason"]
@@ -76,6 +77,8 @@ class GPUBenchConfig:
         Lobe models (every registered one by default; ``exact``, the pow yardstick, always).
     block : int
         Threads per block.
+    models : mapping
+        Each method's :class:`~cubicbrdf.lobes.LobeModel`, looked up once when the configuration is made.
 
     Examples
     --------
@@ -94,6 +97,7 @@ class GPUBenchConfig:
     n_range: tuple[float, float] = (5.0, 125.0)
     methods: tuple[str, ...] = field(default_factory=lambda: tuple(LOBE_METHODS))
     block: int = 256
+    models: Mapping[str, LobeModel] | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         check_positive_int(self.size, "size", minimum=1, maximum=2**30)
@@ -105,8 +109,8 @@ class GPUBenchConfig:
         if not 1 <= self.n_range[0] <= self.n_range[1]:
             raise ValueError(f"n_range must be (lo, hi) with 1 <= lo <= hi, got {self.n_range!r}")
         object.__setattr__(self, "methods", tuple(dict.fromkeys(["exact", *self.methods])))
-        for method in self.methods:
-            get_model(method)  # unknown names: the registry's error
+        # unknown names: the registry's error; each model looked up once
+        object.__setattr__(self, "models", MappingProxyType({method: get_model(method) for method in self.methods}))
 
     @classmethod
     def quick(cls) -> GPUBenchConfig:
@@ -221,7 +225,7 @@ def _throughput(cp: Any, module: Any, config: GPUBenchConfig) -> dict[str, Any]:
         launches[method]()
         got = cp.asnumpy(y[:sample]).astype(np.float64)
         ref = lobe(x64, config.n, method)
-        keep = (x64**config.n >= 0.5) if get_model(method).kernel == "cubic" else np.ones(sample, bool)
+        keep = (x64**config.n >= 0.5) if config.models[method].kernel == "cubic" else np.ones(sample, bool)
         out[method] = {
             "values_per_s": config.size / times[method], "ms": times[method] * 1e3,
             "ratio_to_powf": times[method] / times["powf"], "ratio_to_fast_powf": times[method] / times["__powf"],

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import kernels
-from ..lobes import LOBE_METHODS, lobe
+from ..lobes import lobe
 from .config import BenchConfig
 from .gloss import gloss_noise
 from .timing import paired_times
@@ -38,7 +38,7 @@ def bench_cpu_per_element(config: BenchConfig, size: int | None = None) -> dict[
     x = rng.random(size, dtype=np.float32)
     n = gloss_noise(size, seed=5)
     n64 = n.astype(np.float64)
-    methods = [m for m in config.methods if LOBE_METHODS[m].kernel is not None]
+    methods = [m for m in config.methods if config.models[m].kernel is not None]
     if "exact" not in methods:
         methods.insert(0, "exact")
     out: dict[str, Any] = {"size": size, "threads": kernels.num_threads()}

@@ -251,9 +251,11 @@ def _run_parts(parts: tuple[str, ...], args: argparse.Namespace) -> dict[str, An
 def _run_isa(args: argparse.Namespace) -> dict[str, Any]:
     """The ``gpu_isa`` entry: every model and form (those of ``--models``) on every architecture (``--archs``)."""
     from ..bench import isa
-    from ..lobes import variants
+    from ..lobes import model_key, registry
 
-    models = [v for v in variants() if args.models is None or v.split(":")[0] in args.models]
+    # every model and form (variants()), of the models asked for
+    models = [model_key(name, {"form": form}) for name, model in registry().items()
+              if args.models is None or name in args.models for form in model.forms or ("",)]
     lights = QUICK_ISA_LIGHTS if args.quick else ISA_LIGHTS
     print(f"bench: isa ({len(models)} models and forms, {', '.join(args.archs or isa.ARCHS)}) ...", file=sys.stderr)
     return isa.measure(models, archs=args.archs, lights=lights)

@@ -96,14 +96,12 @@ def _css_colour(name: str) -> str:
 
 def _config(bench: Mapping[str, Any] | None) -> dict[str, Any]:
     from .. import __version__
-    from ..lobes import models_tagged, registry, variants
-    from ..lobes.model import parse_model_name
+    from ..lobes import model_key, models_tagged, registry
 
-    models = registry()
     colours = {}
-    for key in variants():
-        name, options = parse_model_name(key)
-        colours[key] = _css_colour(models[name].colour(options.get("form", "")))
+    for name, model in registry().items():  # every model and form, in variants()' order and spelling
+        for form in model.forms or ("",):
+            colours[model_key(name, {"form": form})] = _css_colour(model.colour("" if form == "stable" else form))
     defaults = list(dict.fromkeys([*models_tagged("paper"), *models_tagged("recommended")]))
     return {
         "cubicbrdf": __version__,
