@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .geometry import normalize, specular_cosine
-from .lobes import lobe
+from .lobes import ResolvedModel, lobe
 
 __all__ = ["shade"]
 
@@ -49,7 +49,7 @@ def shade(
     to_light: Any,
     to_viewer: Any,
     n: Any,
-    method: str = "combined",
+    method: str | ResolvedModel = "combined",
     *,
     cosine: str = "blinn",
     k_a: float = 0.1,
@@ -72,8 +72,8 @@ def shade(
         ValueError naming the argument; non-real or masked arrays: TypeError.
     n : float or array_like
         Specular exponent, finite and >= 1.
-    method : str, default "combined"
-        Any lobe method of :data:`cubicbrdf.LOBE_METHODS`.
+    method : str or ResolvedModel, default "combined"
+        Any lobe method of :data:`cubicbrdf.LOBE_METHODS` (or one resolved, without ``options``).
     cosine : {"blinn", "phong"}
         Which cosine the lobe takes: N.H or R.V.
     k_a, k_d, k_s : float

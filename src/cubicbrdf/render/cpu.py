@@ -136,12 +136,12 @@ def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
             uv = sphere_uv(normals)
             n = obj.exponent_map.exponents(uv[:, 0], uv[:, 1])
         common = dict(cosine=m.cosine, k_d=m.k_d, k_s=m.k_s, diffuse_color=m.diffuse_color,
-                      specular_color=m.specular_color, **m.options)
+                      specular_color=m.specular_color)
         if scene.shading == "physical":
             linear[mask] = _physical(scene, m, points, normals, to_viewer, n)
             continue
         if not scene.lights:  # ambient only: any light direction with zero intensity
-            colour = shade(normals, normals, to_viewer, n, m.model, k_a=m.k_a, ambient=scene.ambient, light=0.0, **common)
+            colour = shade(normals, normals, to_viewer, n, m.resolved, k_a=m.k_a, ambient=scene.ambient, light=0.0, **common)
         else:
             colour = np.zeros((points.shape[0], 3))
             exact = np.zeros((points.shape[0], 3))
@@ -149,7 +149,7 @@ def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
                 to_light = np.asarray(light.vector) - points if light.kind == "point" else np.asarray(light.vector)
                 to_light = np.broadcast_to(to_light, points.shape)
                 # the ambient term once, with the first light
-                colour += shade(normals, to_light, to_viewer, n, m.model, k_a=m.k_a if j == 0 else 0.0,
+                colour += shade(normals, to_light, to_viewer, n, m.resolved, k_a=m.k_a if j == 0 else 0.0,
                                 ambient=scene.ambient, light=light.radiance, **common)
                 exact += shade(normals, to_light, to_viewer, n, "exact", cosine=m.cosine, k_a=0.0, k_d=0.0,
                                k_s=m.k_s, light=light.radiance, specular_color=m.specular_color)
@@ -171,7 +171,7 @@ def _physical(scene: Scene, m, points: np.ndarray, normals: np.ndarray, to_viewe
             to_light = np.broadcast_to(np.asarray(light.vector), points.shape)
             irradiance = np.asarray(light.radiance)[None, :]
         model = phong_brdf if m.cosine == "phong" else brdf  # Phong: the lobe of R.V as a BRDF lobe
-        f = model(normals, to_light, to_viewer, n, m.model, specular=f0, diffuse=rho, **m.options)
+        f = model(normals, to_light, to_viewer, n, m.resolved, specular=f0, diffuse=rho)
         n_dot_l = np.sum(normals * to_light, axis=1) / np.linalg.norm(to_light, axis=1)
         colour += f * irradiance * np.maximum(n_dot_l, 0)[:, None]
     return colour
