@@ -472,3 +472,38 @@ def test_capability_fields_are_checked():
     with pytest.raises(TypeError, match="closed_form_sampler must be a ClosedFormSampler or None, got tuple"):
         replace(LOBE_METHODS["exact"], name="x2", closed_form_sampler=(abs, abs))
     assert isinstance(LOBE_METHODS["exact"].closed_form_sampler, ClosedFormSampler)
+
+
+@pytest.mark.parametrize("key", variants())
+def test_a_resolved_model_stands_for_its_name_everywhere(key):
+    from cubicbrdf.glsl import shader_lobe
+    from cubicbrdf.glsl.in_shader import from_n_options
+    from cubicbrdf.lobes import ResolvedModel, resolve_model, resolved_model
+    from cubicbrdf.physical import normalization
+
+    choice = resolved_model(key)
+    model, options = resolve_model(key)
+    assert isinstance(choice, ResolvedModel) and choice.model is model and dict(choice.options) == options
+    assert choice.key == key and resolved_model(choice) is choice and resolve_model(choice) == (model, options)
+    assert choice == resolved_model(key.upper()) and hash(choice) == hash(resolved_model(key))
+    with pytest.raises(TypeError):
+        choice.options["form"] = "stable"  # read-only
+    with pytest.raises(TypeError, match="go with a method name"):
+        resolved_model(choice, {"k": 2.0})
+    x = np.linspace(0, 1, 9)
+    assert np.array_equal(cubicbrdf.lobe(x, 25.0, choice, backend="numpy"), cubicbrdf.lobe(x, 25.0, key, backend="numpy"))
+    assert shader_uniforms(choice, 30.0) == shader_uniforms(key, 30.0) and shader_lobe(choice) == shader_lobe(key)
+    assert from_n_options(choice) == from_n_options(key)
+    assert normalization(30.0, choice) == normalization(30.0, key)
+
+
+def test_bare_names_only_where_forms_are_not_taken():
+    from cubicbrdf.lobes import ResolvedModel, get_model, resolved_model
+
+    with pytest.raises(ValueError) as bare:
+        resolved_model("combined:monomial", forms=False)
+    with pytest.raises(ValueError) as looked_up:
+        get_model("combined:monomial")
+    assert str(bare.value) == str(looked_up.value)
+    assert resolved_model("power_k", {"k": 2}) == ResolvedModel.of(LOBE_METHODS["power_k"], {"k": 2})
+    assert get_model(resolved_model("combined:monomial")) is LOBE_METHODS["combined"]
