@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..lobes import resolved_model
 from ..physical import brdf, phong_brdf
 from ..shading import shade
 from .exponent_maps import sphere_uv
@@ -122,6 +123,7 @@ def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
     linear = np.empty((height, width, 3))
     linear[:] = scene.background
     spec = np.zeros((height, width))
+    exact_model = resolved_model("exact")  # the reference of the specular maximum, resolved once a frame
     for i, obj in enumerate(scene.objects):
         mask = index == i
         if not mask.any():
@@ -151,7 +153,7 @@ def render_cpu(scene: Scene, width: int, height: int) -> CpuRenderResult:
                 # the ambient term once, with the first light
                 colour += shade(normals, to_light, to_viewer, n, m.resolved, k_a=m.k_a if j == 0 else 0.0,
                                 ambient=scene.ambient, light=light.radiance, **common)
-                exact += shade(normals, to_light, to_viewer, n, "exact", cosine=m.cosine, k_a=0.0, k_d=0.0,
+                exact += shade(normals, to_light, to_viewer, n, exact_model, cosine=m.cosine, k_a=0.0, k_d=0.0,
                                k_s=m.k_s, light=light.radiance, specular_color=m.specular_color)
             spec[mask] = exact.max(axis=1)
         linear[mask] = colour
