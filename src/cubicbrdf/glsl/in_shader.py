@@ -16,11 +16,10 @@ from __future__ import annotations
 import re
 from functools import cache
 from string import Template
+from typing import Any
 
 from ..coefficients import (EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
                             RATIONAL4_POLYNOMIALS)
-from typing import Any
-
 from ..lobes import ResolvedModel, resolved_model
 from . import glsl_source
 

@@ -13,7 +13,8 @@ method                    lobe :math:`f(x)`, x the cosine, n the exponent
 ``combined``              the paper's gg: cubic for x >= q, tail below, option ``form``
 ========================  =====================================================
 
-:data:`LOBE_METHODS` maps each name to a :class:`LobeModel`;
+:data:`LOBE_METHODS` maps each name to a :class:`LobeModel`; :func:`resolved_model`
+turns a name (and options) into a :class:`ResolvedModel` once, for the tools to pass on;
 :func:`lobe` and :func:`lobe_derivative` dispatch through it, to the numpy
 evaluators here or (``backend=``) to the compiled kernels of
 :mod:`cubicbrdf.kernels`, which are imported only when first used.
@@ -225,8 +226,11 @@ class ResolvedModel:
 
     What :func:`resolved_model` returns and what the tools below the public
     functions pass on, so that a name is parsed and its options checked once,
-    where it comes in. Every function that takes a method name takes one too
-    (without options of its own: it has them already).
+    where it comes in. :func:`lobe`, :func:`lobe_derivative`, the functions of
+    :mod:`cubicbrdf.physical`, :func:`cubicbrdf.shade`, :func:`cubicbrdf.glsl.shader_lobe`,
+    :func:`cubicbrdf.glsl.shader_uniforms`, the ``from_n`` helpers of
+    :mod:`cubicbrdf.glsl.in_shader` and the analysis' ``models`` take one where they take a
+    method name (without options of its own: it has them already).
 
     Attributes
     ----------
