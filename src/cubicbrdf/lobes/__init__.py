@@ -13,11 +13,12 @@ method                    lobe :math:`f(x)`, x the cosine, n the exponent
 ``combined``              the paper's gg: cubic for x >= q, tail below, option ``form``
 ========================  =====================================================
 
-:data:`LOBE_METHODS` maps each name to a :class:`LobeModel`; :func:`resolved_model`
-turns a name (and options) into a :class:`ResolvedModel` once, for the tools to pass on;
+:data:`LOBE_METHODS` maps each name to a :class:`LobeModel`;
 :func:`lobe` and :func:`lobe_derivative` dispatch through it, to the numpy
 evaluators here or (``backend=``) to the compiled kernels of
 :mod:`cubicbrdf.kernels`, which are imported only when first used.
+:func:`resolved_model` turns a name (and options) into a :class:`ResolvedModel`
+once, for the tools below a public function to pass on.
 """
 
 from __future__ import annotations
