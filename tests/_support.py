@@ -74,3 +74,21 @@ def split_variant(key: str) -> tuple[str, dict]:
         if name in LOBE_METHODS and form in model_forms(LOBE_METHODS[name]):
             return name, {"form": form}
     raise ValueError(f"{key!r} names no registered model or form")
+
+
+def unfused_mad_error(method: str, x, n, ref):
+    """Bound on how far a lobe whose shader exponent is the MAD ``x c - c`` moves where it is not fused.
+
+    exp2lin's shaders write ``exp2(x * c - c)`` for one fused multiply-add on
+    GPUs; llvmpipe, SwiftShader and a C compiler for a CPU without FMA round
+    ``x c`` first: ``|x c| 2^-24`` in the exponent, a relative
+    ``ln 2 |x c| 2^-24`` in the lobe (5 % margin). 0 for every other model.
+    """
+    import numpy as np
+
+    if method != "exp2lin":
+        return 0.0
+    from cubicbrdf.coefficients import exp2lin_coefficients
+
+    c = np.asarray(exp2lin_coefficients(n).c, np.float32).astype(np.float64)
+    return np.asarray(ref, np.float64) * np.log(2) * c * np.asarray(x, np.float64) * 2.0**-24 * 1.05

@@ -18,7 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from _fake_cupy import RawModule, fake_cupy
-from _support import require
+from _support import require, unfused_mad_error
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.bench import sass
 from cubicbrdf.bench.cuda_kernels import REFERENCES, kernel_source, light_directions
@@ -139,7 +139,9 @@ def test_bench_runs_end_to_end_on_the_stand_in(compiler, tiny_run):
     assert doc["config"]["methods"] == models
     t = doc["throughput"]
     for model in models:  # the stream kernels compute the lobes (the bench's own check against numpy)
-        assert t[model]["max_abs_error"] <= 1e-6, (model, t[model]["max_abs_error"])
+        # g++ for x86-64 has no FMA: exp2lin's x c - c rounds twice, at most its bound at x = 1
+        bound = 1e-6 + float(unfused_mad_error(model, 1.0, doc["config"]["n"], 1.0))
+        assert t[model]["max_abs_error"] <= bound, (model, t[model]["max_abs_error"])
         assert t[model]["values_per_s"] > 0 and t[model]["ratio_to_powf"] > 0
     alu = doc["alu"]
     assert alu["evaluations"] == 1024 * 8

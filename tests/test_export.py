@@ -9,7 +9,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from _support import require
+from _support import require, unfused_mad_error
 from cubicbrdf import lobe, shade, split_point
 from cubicbrdf.cli import main
 from cubicbrdf.glsl import SHADER_LOBES, glsl_source, library_source, operation_counts, shader_lobe, shader_uniforms
@@ -260,14 +260,7 @@ def _tolerance(method: str, form: str | None, n: float, x: np.ndarray, ref: np.n
             arg = np.abs(n * np.log2(x.astype(np.float64)))
         arg = np.where(np.isfinite(arg), arg, 0)
         return ref * (np.log(2) * n * 2.0**-21 + (3 + 2 * arg) * 2.0**-23) + 1e-7
-    if method == "exp2lin":
-        # x c - c: a compiler that does not fuse it (llvmpipe, and a C compiler without contraction) rounds
-        # x c first, |x c| 2^-24 in the exponent, a relative ln 2 |x c| 2^-24 in the lobe (n 6e-8 near x = 1)
-        from cubicbrdf.coefficients import exp2lin_coefficients
-
-        c = np.asarray(exp2lin_coefficients(n).c, np.float32).astype(np.float64)
-        return 1e-5 + ref * np.log(2) * c * np.asarray(x, np.float64) * 2.0**-24 * 1.05
-    return 1e-5
+    return 1e-5 + unfused_mad_error(method, x, n, ref)  # llvmpipe does not fuse exp2lin's x c - c
 
 
 @pytest.mark.parametrize("key", sorted(k for k in SHADER_LOBES if ":" not in k))
@@ -459,8 +452,9 @@ def test_c_header_compiles_and_agrees(tool, tmp_path):
         err = float(np.max(np.abs(row - ref)[keep]))
         if monomial and n >= 256:
             assert err > 2e-5, (key, n, err)  # float32 cancellation, as on the GPU
-        elif not monomial:
-            assert err <= (1e-6 if method != "exact" else 2e-6), (key, n, err)
+        elif not monomial:  # cc for x86-64 has no FMA: exp2lin's x c - c rounds twice
+            bound = (1e-6 if method != "exact" else 2e-6) + unfused_mad_error(method, x, n, ref)
+            assert np.all((np.abs(row - ref) <= bound)[keep]), (key, n, err)
 
 
 # ------------------------------------------------------------ operation counts and CLI

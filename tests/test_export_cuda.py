@@ -14,6 +14,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from _support import unfused_mad_error
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.cli import main
 from cubicbrdf.glsl import SHADER_LOBES, library_source, shader_uniforms
@@ -77,7 +78,7 @@ def _evaluations(x: np.ndarray):
                       f'printf("%.9g\\n", {function}(xs[i], c)); }}')
         ref = lobe(x64, n, method, **options)
         keep = (x64**n >= 0.5) if method == "cubic" else np.ones(x.shape, bool)  # the cubic: its epicentre only
-        expected.append((label, ref, keep))
+        expected.append((label, ref, keep, unfused_mad_error(method, x64, n, ref)))
 
     for key in STABLE:
         method, options = _method_form(key)
@@ -111,9 +112,10 @@ def test_cuda_header_compiles_and_agrees_with_numpy(tool, tmp_path, mode, cuda_a
     values = np.array(_compile_and_run(tool, tmp_path, mode, body, cuda_all).split(), float)
     values = values.reshape(len(expected), x.size)
     worst: dict[str, float] = {}
-    for row, (label, ref, keep) in zip(values, expected):
+    for row, (label, ref, keep, unfused) in zip(values, expected):
         err = float(np.max(np.abs(row - ref)[keep]))
-        assert err <= 1e-6, (mode, label, err)
+        # host C++ for x86-64 has no FMA: exp2lin's x c - c rounds twice (nvcc's device code would fuse it)
+        assert np.all((np.abs(row - ref) <= 1e-6 + unfused)[keep]), (mode, label, err)
         worst[label[0]] = max(worst.get(label[0], 0.0), err)
     assert set(worst) == {"host", "from_n", "table"} and max(worst.values()) > 0  # float32 against float64
 

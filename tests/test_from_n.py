@@ -20,6 +20,7 @@ import mpmath
 import numpy as np
 import pytest
 
+from _support import unfused_mad_error
 from cubicbrdf import LOBE_METHODS, lobe
 from cubicbrdf.coefficients import FROM_N_POLYNOMIALS
 from cubicbrdf.glsl import glsl_source, library_source, shader_lobe
@@ -40,8 +41,8 @@ def _tolerance(name: str, n, x: np.ndarray, ref: np.ndarray):
     from test_export import _tolerance as gl_tolerance
 
     glsl = LOBE_METHODS[name].glsl  # the shader file: power-k's presets share power_k's
-    if glsl == "exp2lin":  # its unfused MAD's rounding, beside the coefficient's float32 bound
-        return BOUND + gl_tolerance(glsl, None, n.astype(np.float64), x, ref) - 1e-5
+    if glsl == "exp2lin":  # its unfused MAD's rounding on llvmpipe and in C, beside the coefficient's float32 bound
+        return BOUND + unfused_mad_error(glsl, x, n, ref)
     return gl_tolerance(glsl, None, n, x, ref) if glsl in ("exact", "power_k") else BOUND
 
 

@@ -37,6 +37,7 @@ from cubicbrdf.glsl.translate import to_dialect
 from cubicbrdf.glsl.wgsl import to_wgsl
 
 from _browser import browser, static_server  # noqa: F401  (pytest fixture)
+from _support import unfused_mad_error
 
 WITH_FROM_N = [name for name, model in LOBE_METHODS.items() if model.shader().from_n]
 CHECKED = [*WITH_FROM_N, "power_k_k3"]
@@ -323,7 +324,7 @@ def _tolerance(name: str, x: np.ndarray, n: np.ndarray, ref: np.ndarray):
     if kernel == "power_k":
         k = 3.0 if name == "power_k_k3" else float(LOBE_METHODS[name].fixed.get("k", 4.0))
         return POWER_K_BOUND + k * ref ** ((k - 1) / k) * WGSL_COS  # d(h^k) = k h^(k-1) dh, h = f^(1/k)
-    return BOUND
+    return BOUND + unfused_mad_error(kernel, x, n, ref)  # SwiftShader does not fuse exp2lin's x c - c
 
 
 def _errors(x32: np.ndarray, n32: np.ndarray, values: np.ndarray) -> dict[str, tuple[float, bool]]:
