@@ -12,30 +12,37 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from cubicbrdf import LOBE_METHODS
 from cubicbrdf.bench import BenchConfig, frame_cosines, frame_scene, median_time
 from cubicbrdf.cli import main
 from cubicbrdf.lobes import variants
 
 
+SMOKE_MODELS = ("combined", "exp2poly")
+
+
 @pytest.mark.slow
 def test_bench_quick_smoke(tmp_path, capsys, gl_context):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--quick", "--size", "4096", "--archs", "gfx1100", "--json", str(out)]) == 0
+    # every part, end to end, for a model with forms and a fitted one (exact always): each part's code is
+    # one loop over the models, and every model's kernels, shaders and bench shaders have their own tests
+    assert main(["bench", "--quick", "--size", "4096", "--archs", "gfx1100", "--models", ",".join(SMOKE_MODELS),
+                 "--json", str(out)]) == 0
     doc = json.loads(out.read_text())
     assert {"machine", "cpu", "cpu_frame_x", "gl", "frame", "gpu_isa"} <= set(doc)
-    _check_isa(doc["gpu_isa"], ("gfx1100",), [m for m in variants()], "16")
+    models = ["exact", *SMOKE_MODELS]
+    assert list(doc["cpu"]) == ["np.power", "copy", *models]
+    _check_isa(doc["gpu_isa"], ("gfx1100",), [m for m in variants() if m.partition(":")[0] in SMOKE_MODELS], "16")
     assert {"cpu", "cores", "numpy"} <= set(doc["machine"]) and "renderer" in doc["machine"]["gl"]
     for part in ("cpu", "cpu_frame_x"):
         assert doc[part]["np.power"] > 0 and doc[part]["copy"] > 0
-        for method in LOBE_METHODS:
+        for method in models:
             assert {"numpy", "numba", "numba_1thread", "auto"} <= set(doc[part][method])
             assert all(v > 0 for v in doc[part][method].values())
-    for method in LOBE_METHODS:
+    for method in models:
         assert np.isfinite(doc["gl"][method]["marginal_ms"])
         assert np.isfinite(doc["gl"][method]["uniform_marginal_ms"])
         assert set(doc["frame"][method]) == {"1", "16"} and all(v > 0 for v in doc["frame"][method].values())
-    _check_varying_n(doc, LOBE_METHODS, ("1", "4"))
+    _check_varying_n(doc, models, ("1", "4"))
     assert {"omp", "library", "library_1thread", "size"} == set(doc["cpu_busy_neighbour"])
     text = capsys.readouterr().out
     assert "auto/np.power" in text and "marginal" in text and "lights" in text

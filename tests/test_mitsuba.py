@@ -14,9 +14,11 @@ from cubicbrdf.physical import brdf_from_cosines, directional_albedo
 ANGLES = (0.0, 45.0, 70.0)
 EXPONENTS = (5.0, 100.0, 1000.0)
 VARIANTS = model_variants()
-# every model at every exponent; the incident angle rotates with the model, so each model meets every angle
-CHI2_CASES = [(method, options, n, ANGLES[(i + j) % 3])
-              for i, (method, options) in enumerate(VARIANTS) for j, n in enumerate(EXPONENTS)]
+# every model once: the exponent alternates and the incident angle rotates with the model, so every
+# (exponent, angle) pair is met by several models (the sampler is one tabulated inverse CDF for all but
+# exact's closed form; tests/test_physical_sampling.py checks each model's samples at more n)
+CHI2_CASES = [(method, options, EXPONENTS[i % 3], ANGLES[(i + i // 3) % 3])
+              for i, (method, options) in enumerate(VARIANTS)]
 
 
 def _variant(name):

@@ -91,10 +91,29 @@ def test_error_vs_angle_panels():
 
 
 @pytest.mark.slow
-def test_write_figures_writes_every_figure(report, tmp_path):
+def test_write_figures_writes_every_figure(report, tmp_path, monkeypatch):
+    # each figure itself is drawn and checked by test_figure_writes_png_and_svg and, all of them through
+    # write_figures, by test_analysis.py's CLI test: here cheap stand-ins check which, where and in what order
+    import matplotlib.pyplot as plt
+
+    import cubicbrdf.plotting as plotting
+
+    calls = []
+
+    def stand_in(stem):
+        def make(got):
+            calls.append((stem, got))
+            fig, ax = plt.subplots()
+            ax.set_title(stem)
+            return fig, ax
+        return make
+
+    monkeypatch.setattr(plotting, "FIGURES", {stem: stand_in(stem) for stem in FIGURES})
     paths = write_figures(report, tmp_path)
     assert [p.name for p in paths] == [f"{stem}.{fmt}" for stem in FIGURES for fmt in ("png", "svg")]
+    assert calls == [(stem, report) for stem in FIGURES]  # each figure drawn once, from the report
     assert all(p.stat().st_size > 1000 for p in paths)
+    assert all(p.parent == tmp_path for p in paths)
 
 
 def test_write_figures_errors(report, tmp_path):
