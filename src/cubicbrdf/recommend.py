@@ -8,7 +8,7 @@ measured exponents, first and last, of the longest run over which it meets
 both). Accuracy is the model's own on GPUs and CPUs (float32 there follows
 float64 within 1e-6), and for ``"software"`` what Mesa's llvmpipe computes,
 which does not fuse multiply-adds (``exp2lin`` loses its accuracy there above
-n ~ 3e4).
+n = 4.5e4).
 Among the models that meet both, the cheapest on the target, by the cost
 measurements in :mod:`cubicbrdf._measured` (each a ratio to pow measured in
 the same run; its ``source`` says what, where and with which compiler;

@@ -7,7 +7,7 @@
 // multiply by x joins the caller's accumulation. Fused (ACO, NVIDIA), it rounds
 // once, as c (x - 1) does with x - 1 exact; neither GLSL nor WGSL promises the
 // fusion, and unfused (SwiftShader) x c rounds first: relative error about
-// n * 8.6e-8 near x = 1 (0.09 % at n = 1e4).
+// n * 6e-8 near x = 1 (0.06 % at n = 1e4).
 struct CubicbrdfExp2lin {
     float c;        // (n - 1) k1(s) / ln 2
 };

@@ -28,8 +28,8 @@ Float32: the exponent is :math:`c (x - 1)` with x - 1 exact for x >= 1/2,
 one rounding, which is also the value of the shader's fused ``x * c - c``. A
 compiler that does not fuse it (GLSL and WGSL do not promise fusion;
 SwiftShader does not fuse) rounds ``x * c`` first and loses about
-:math:`n \cdot 8.6 \times 10^{-8}` of relative accuracy near x = 1
-(0.09 % at n = 1e4).
+:math:`n \cdot 6 \times 10^{-8}` of relative accuracy near x = 1
+(0.06 % at n = 1e4; measured on llvmpipe, the goals hold up to n = 4.5e4).
 """
 
 from __future__ import annotations
