@@ -38,11 +38,11 @@ import numpy as np
 import cubicbrdf
 from cubicbrdf.bench.isa import measure
 from cubicbrdf.lobes import get_model, variants
-from cubicbrdf.recommend import ACCURACY_GOALS
+from cubicbrdf.recommend import ACCURACY_GOALS, MEASURED_N
 
 OUT = Path(__file__).resolve().parents[1] / "src" / "cubicbrdf" / "_measured.py"
 GPU_ARCHS = ("gfx1030", "gfx1100", "sm_90")
-N_GRID = np.unique(np.concatenate([np.geomspace(1, 1e5, 400), np.arange(1, 81)]))
+N_GRID = np.unique(np.concatenate([np.geomspace(*MEASURED_N, 400), np.arange(1, 81)]))
 
 
 def _models() -> list[str]:

@@ -41,9 +41,9 @@ def _tolerance(name: str, n, x: np.ndarray, ref: np.ndarray):
     from test_export import _tolerance as gl_tolerance
 
     glsl = LOBE_METHODS[name].glsl  # the shader file: power-k's presets share power_k's
-    if glsl == "exp2lin":  # its unfused MAD's rounding on llvmpipe and in C, beside the coefficient's float32 bound
-        return BOUND + unfused_mad_error(glsl, x, n, ref)
-    return gl_tolerance(glsl, None, n, x, ref) if glsl in ("exact", "power_k") else BOUND
+    if glsl in ("exact", "power_k"):
+        return gl_tolerance(glsl, None, n, x, ref)
+    return BOUND + unfused_mad_error(glsl, x, n, ref)  # exp2lin's unfused MAD on llvmpipe and in C; 0 for the others
 
 
 def _reference(name: str, x32: np.ndarray, n32: np.ndarray) -> np.ndarray:
@@ -169,10 +169,7 @@ def _check(name: str, got: np.ndarray, x: np.ndarray, n: np.ndarray) -> float:
     err = np.abs(got - ref)
     bad = (err > tol) & keep
     assert not bad.any(), (name, float(n[bad][0]), float(x[bad][0]), float(err[bad].max()))
-    worst = float(err[keep].max())
-    if LOBE_METHODS[name].glsl not in ("exact", "power_k", "exp2lin"):  # exp2lin: its unfused MAD (above)
-        assert worst <= BOUND, (name, worst)
-    return worst
+    return float(err[keep].max())
 
 
 @pytest.mark.parametrize("name", WITH_FROM_N)

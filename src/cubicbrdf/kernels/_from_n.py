@@ -40,8 +40,8 @@ import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
-from ..coefficients import (EXP2LIN_POLYNOMIAL, EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS, POLY8_POLYNOMIALS,
-                            RATIONAL4_POLYNOMIALS)
+from ..coefficients import (EXP2LIN_POLYNOMIAL, EXP2POLY_POLYNOMIALS, EXP2POLY_SPLIT, FROM_N_POLYNOMIALS,
+                            POLY8_POLYNOMIALS, RATIONAL4_POLYNOMIALS)
 # declared without numba (the models' pieces call them), compiled here
 from ..lobes._pieces import cast, cubic, exp2lin, exp2poly, poly8, rational4, split, tail
 
